@@ -1,0 +1,1 @@
+# The C++ client library (svc::client). Filled in by the client component.

@@ -1,0 +1,23 @@
+# The wire protocol. protoc's output is generated at build time, never committed.
+find_package(Protobuf REQUIRED)
+
+add_library(svc_proto STATIC svc/v1/svc.proto)
+set(SVC_PROTO_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
+file(MAKE_DIRECTORY ${SVC_PROTO_GEN_DIR})
+protobuf_generate(TARGET svc_proto LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${SVC_PROTO_GEN_DIR})
+target_include_directories(svc_proto PUBLIC
+  $<BUILD_INTERFACE:${SVC_PROTO_GEN_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(svc_proto PUBLIC protobuf::libprotobuf)
+set_target_properties(svc_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The Python module goes to <build>/python beside the svc_client package.
+set(SVC_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
+file(MAKE_DIRECTORY ${SVC_PYTHON_DIR})
+protobuf_generate(LANGUAGE python OUT_VAR SVC_PROTO_PY
+  PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/svc/v1/svc.proto
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${SVC_PYTHON_DIR})
+add_custom_target(svc_proto_python ALL DEPENDS ${SVC_PROTO_PY})

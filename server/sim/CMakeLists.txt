@@ -1,0 +1,23 @@
+# The simulator: a pure library (no sockets, no logging, no global state) that the server,
+# the tests and the benchmarks all use.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_library(svc_sim STATIC
+  src/config.cc
+  src/map.cc
+  src/paper_generator.cc
+  src/rooms_generator.cc
+  src/map_file.cc
+  src/world.cc
+  src/sensor.cc
+  src/env.cc
+  src/vector_env.cc
+  src/render.cc
+)
+add_library(svc::sim ALIAS svc_sim)
+target_include_directories(svc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(svc_sim PRIVATE svc_warnings ${OpenCV_LIBS})
+target_include_directories(svc_sim PRIVATE ${OpenCV_INCLUDE_DIRS})
+# No fused multiply-add contraction: rewards and returns must be the same sums on every machine.
+target_compile_options(svc_sim PRIVATE -ffp-contract=off)
+set_target_properties(svc_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,59 @@
+// One environment: a configuration, its random stream, and the episode in progress, with
+// the Gymnasium contract: reset() starts an episode, step() advances it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "svc/sim/action.h"
+#include "svc/sim/config.h"
+#include "svc/sim/map.h"
+#include "svc/sim/random.h"
+#include "svc/sim/sensor.h"
+#include "svc/sim/world.h"
+
+namespace svc::sim {
+
+class Env {
+ public:
+  // Validates `config` (ConfigError) and loads a file map once (MapError). `obs_storage`,
+  // when given, is where the observation lives (observation_size() bytes), so a VectorEnv
+  // can keep all of its copies' observations in one buffer; otherwise the Env owns it.
+  explicit Env(Config config, std::uint64_t seed = 0, std::uint8_t* obs_storage = nullptr);
+  Env(const Env&) = delete;
+  Env& operator=(const Env&) = delete;
+
+  // Starts an episode on a new map. With a seed, the random stream restarts from it first
+  // (Gymnasium's reset(seed=...)): the same seed gives the same episode.
+  void reset(std::optional<std::uint64_t> seed = std::nullopt);
+
+  // Advances the episode. Throws Error(kInvalidArgument) for an action outside 0..4 and
+  // Error(kFailedPrecondition) once the episode has ended.
+  StepOutcome step(int action);
+
+  const Config& config() const { return config_; }
+  const World& world() const { return *world_; }
+  const EpisodeStats& stats() const { return world_->stats(); }
+  bool ended() const { return world_->ended(); }
+  std::span<const std::uint8_t> observation() const { return {obs_, obs_size_}; }
+  std::size_t observation_size() const { return obs_size_; }
+  // Bounds of one step's reward under this configuration and map size.
+  double reward_min() const { return reward_min_; }
+  double reward_max() const { return reward_max_; }
+
+ private:
+  Config config_;
+  std::shared_ptr<const Map> file_map_;  // the file generator's map, parsed once
+  Random rng_;
+  std::unique_ptr<World> world_;
+  FrameStack frames_;
+  std::size_t obs_size_;
+  std::vector<std::uint8_t> owned_obs_;
+  std::uint8_t* obs_;
+  double reward_min_ = 0.0, reward_max_ = 0.0;
+};
+
+}  // namespace svc::sim

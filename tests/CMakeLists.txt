@@ -1,0 +1,6 @@
+# Tests mirror the source layout; each folder is one component's tests.
+foreach(dir server/sim server/daemon client agent/nn agent python scripts)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
