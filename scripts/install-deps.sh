@@ -9,7 +9,7 @@ BUILD_PACKAGES=(
   libzmq3-dev cppzmq-dev
   libprotobuf-dev protobuf-compiler
   libeigen3-dev
-  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
+  libopencv-dev
   libspdlog-dev libfmt-dev
   catch2 libcli11-dev
   clang clang-format libclang-rt-14-dev

@@ -21,3 +21,8 @@ target_include_directories(svc_sim PRIVATE ${OpenCV_INCLUDE_DIRS})
 # No fused multiply-add contraction: rewards and returns must be the same sums on every machine.
 target_compile_options(svc_sim PRIVATE -ffp-contract=off)
 set_target_properties(svc_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+find_package(CLI11 REQUIRED)
+add_executable(svc-sim-demo demo/svc_sim_demo.cc)
+target_link_libraries(svc-sim-demo PRIVATE svc_sim svc_warnings CLI11::CLI11)
+install(TARGETS svc-sim-demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -37,8 +37,14 @@ inline constexpr std::array<std::uint8_t, kNumCellKinds> kCellGray = {0, 29, 150
 inline constexpr std::array<std::string_view, kNumCellKinds> kCellNames = {
     "WALL", "HEAVY_DIRT", "DIRT", "CLEAN", "VISITED", "ROBOT"};
 
-constexpr Rgb cell_rgb(Cell c) { return kCellRgb[static_cast<int>(c)]; }
-constexpr std::uint8_t cell_gray(Cell c) { return kCellGray[static_cast<int>(c)]; }
-constexpr std::string_view cell_name(Cell c) { return kCellNames[static_cast<int>(c)]; }
+constexpr Rgb cell_rgb(Cell c) {
+  return kCellRgb[static_cast<int>(c)];
+}
+constexpr std::uint8_t cell_gray(Cell c) {
+  return kCellGray[static_cast<int>(c)];
+}
+constexpr std::string_view cell_name(Cell c) {
+  return kCellNames[static_cast<int>(c)];
+}
 
 }  // namespace svc::sim

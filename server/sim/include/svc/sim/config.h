@@ -45,9 +45,9 @@ struct Config {
   // Rewards
   double reward_dirt = 1.0;
   double reward_clean = -0.2;
-  double reward_visited = -0.2;       // entering VISITED: reward_visited + reward_revisit *
-  double reward_revisit = -0.1;       //   earlier visits of that cell,
-  double reward_visited_min = -1.0;   //   but never below reward_visited_min
+  double reward_visited = -0.2;      // entering VISITED: reward_visited + reward_revisit *
+  double reward_revisit = -0.1;      //   earlier visits of that cell,
+  double reward_visited_min = -1.0;  //   but never below reward_visited_min
   double reward_heavy_dirt = -1.0;
   double wall_penalty_per_dirt = -1.0;  // x dirt cells left, when a wall ends the episode
   double stop_penalty_per_dirt = -1.0;  // x dirt cells left, on STOP
@@ -81,8 +81,8 @@ struct Config {
 std::string_view to_string(Generator g);
 std::string_view to_string(ObservationMode m);
 std::string_view to_string(Collision c);
-Generator parse_generator(std::string_view s);           // throws ConfigError("generator")
-ObservationMode parse_observation(std::string_view s);   // throws ConfigError("observation")
-Collision parse_collision(std::string_view s);           // throws ConfigError("collision")
+Generator parse_generator(std::string_view s);          // throws ConfigError("generator")
+ObservationMode parse_observation(std::string_view s);  // throws ConfigError("observation")
+Collision parse_collision(std::string_view s);          // throws ConfigError("collision")
 
 }  // namespace svc::sim

@@ -22,22 +22,28 @@ class Env {
   // Validates `config` (ConfigError) and loads a file map once (MapError). `obs_storage`,
   // when given, is where the observation lives (observation_size() bytes), so a VectorEnv
   // can keep all of its copies' observations in one buffer; otherwise the Env owns it.
-  explicit Env(Config config, std::uint64_t seed = 0, std::uint8_t* obs_storage = nullptr);
+  // `file_map` lets copies share one parsed file map. No episode runs until reset().
+  explicit Env(Config config, std::uint64_t seed = 0, std::uint8_t* obs_storage = nullptr,
+               std::shared_ptr<const Map> file_map = nullptr);
   Env(const Env&) = delete;
   Env& operator=(const Env&) = delete;
 
   // Starts an episode on a new map. With a seed, the random stream restarts from it first
   // (Gymnasium's reset(seed=...)): the same seed gives the same episode.
   void reset(std::optional<std::uint64_t> seed = std::nullopt);
+  // The map the next reset would play is drawn from the stream; this is the one in play.
+  const Map& map() const { return map_; }
 
   // Advances the episode. Throws Error(kInvalidArgument) for an action outside 0..4 and
-  // Error(kFailedPrecondition) once the episode has ended.
+  // Error(kFailedPrecondition) before the first reset or once the episode has ended.
   StepOutcome step(int action);
 
   const Config& config() const { return config_; }
-  const World& world() const { return *world_; }
-  const EpisodeStats& stats() const { return world_->stats(); }
-  bool ended() const { return world_->ended(); }
+  bool started() const { return world_ != nullptr; }
+  const World& world() const;  // Error(kFailedPrecondition) before the first reset
+  const EpisodeStats& stats() const { return world_ ? world_->stats() : no_stats_; }
+  bool ended() const { return world_ && world_->ended(); }
+  const std::shared_ptr<const Map>& file_map() const { return file_map_; }
   std::span<const std::uint8_t> observation() const { return {obs_, obs_size_}; }
   std::size_t observation_size() const { return obs_size_; }
   // Bounds of one step's reward under this configuration and map size.
@@ -48,12 +54,14 @@ class Env {
   Config config_;
   std::shared_ptr<const Map> file_map_;  // the file generator's map, parsed once
   Random rng_;
+  Map map_;
   std::unique_ptr<World> world_;
   FrameStack frames_;
   std::size_t obs_size_;
   std::vector<std::uint8_t> owned_obs_;
   std::uint8_t* obs_;
   double reward_min_ = 0.0, reward_max_ = 0.0;
+  EpisodeStats no_stats_;
 };
 
 }  // namespace svc::sim

@@ -37,8 +37,7 @@ class ConfigError : public Error {
 // A map file or buffer that cannot be read as a map.
 class MapError : public Error {
  public:
-  explicit MapError(const std::string& message)
-      : Error(Kind::kInvalidArgument, "map", message) {}
+  explicit MapError(const std::string& message) : Error(Kind::kInvalidArgument, "map", message) {}
 };
 
 }  // namespace svc::sim

@@ -23,8 +23,12 @@ struct StepOutcome {
 
 class World {
  public:
-  // `config` must be valid; `pad` is the sensor's radius.
+  // `config` must be valid and outlive the world; the padding is the sensor's radius.
+  // `start` must be a non-wall cell of `map`.
   World(const Config& config, const Map& map, Position start);
+
+  // Starts over on another map, reusing the storage.
+  void reset(const Map& map, Position start);
 
   // Applies one action; the episode must not have ended. Actions are checked by the caller.
   StepOutcome step(Action action);
@@ -32,7 +36,7 @@ class World {
   int height() const { return height_; }
   int width() const { return width_; }
   Position robot() const;
-  Cell cell(int row, int col) const;  // outside the map reads as kWall
+  Cell cell(int row, int col) const;   // outside the map reads as kWall
   int visits(int row, int col) const;  // times the robot has been on the cell (saturates at 255)
   const EpisodeStats& stats() const { return stats_; }
   bool ended() const { return ended_; }

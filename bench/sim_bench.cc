@@ -1,0 +1,99 @@
+// Simulator throughput on the paper's 100x100 map: single-env steps/s with the default
+// observation computed every step, reset time, and vector-env steps/s. Random moves in
+// `collision: bump` mode, so a random walk is not ended by its first wall.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "svc/sim/env.h"
+#include "svc/sim/random.h"
+#include "svc/sim/vector_env.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Random moves drawn before timing, so the benchmark measures the simulator, not the RNG.
+std::vector<std::uint8_t> random_moves(std::size_t n, std::uint64_t seed) {
+  svc::sim::Random rng(seed);
+  std::vector<std::uint8_t> moves(n);
+  for (auto& m : moves) m = static_cast<std::uint8_t>(rng.below(4));
+  return moves;
+}
+
+svc::sim::Config bench_config() {
+  svc::sim::Config config;  // SPEC.md defaults: 100x100 paper map, gray 4x11x11
+  config.collision = svc::sim::Collision::kBump;
+  return config;
+}
+
+// Keeps the optimiser from dropping the work.
+volatile std::uint64_t sink = 0;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double scale = argc > 1 ? std::stod(argv[1]) : 1.0;  // shorter runs: sim_bench 0.1
+  const svc::sim::Config config = bench_config();
+  const auto moves = random_moves(1 << 20, 7);
+  const std::size_t mask = moves.size() - 1;
+
+  // Single environment.
+  svc::sim::Env env(config, 1);
+  env.reset();
+  const auto steps = static_cast<std::uint64_t>(20'000'000 * scale);
+  std::uint64_t resets = 0;
+  auto t0 = Clock::now();
+  for (std::uint64_t i = 0; i < steps; ++i) {
+    const auto out = env.step(moves[i & mask]);
+    if (out.terminated || out.truncated) {
+      env.reset();
+      ++resets;
+    }
+  }
+  const double step_s = seconds_since(t0);
+  sink = sink + env.observation()[0];
+  const double steps_per_s = steps / step_s;
+  std::printf("single env: %llu steps (%llu resets) in %.3f s = %.2f M steps/s (obs %zu bytes)\n",
+              static_cast<unsigned long long>(steps), static_cast<unsigned long long>(resets),
+              step_s, steps_per_s / 1e6, env.observation_size());
+
+  // Reset.
+  const int n_resets = static_cast<int>(20'000 * scale) + 1;
+  t0 = Clock::now();
+  for (int i = 0; i < n_resets; ++i) env.reset();
+  const double reset_us = seconds_since(t0) / n_resets * 1e6;
+  sink = sink + env.stats().initial_dirt;
+  std::printf("reset: %d resets, %.2f us each (100x100 paper map)\n", n_resets, reset_us);
+
+  // Vector environments; resets (next_step autoreset) included.
+  std::string json_vec;
+  double vec256 = 0;
+  for (int n : {1, 64, 256}) {
+    svc::sim::VectorEnv vec(config, n, 100);
+    vec.reset();
+    const auto calls = static_cast<std::uint64_t>(20'000'000 * scale / n);
+    std::vector<std::uint8_t> actions(n);
+    std::uint64_t k = 0;
+    t0 = Clock::now();
+    for (std::uint64_t c = 0; c < calls; ++c) {
+      for (auto& a : actions) a = moves[k++ & mask];
+      vec.step(actions);
+    }
+    const double s = seconds_since(t0);
+    const double per_s = double(calls) * n / s;
+    sink = sink + vec.observations()[0];
+    std::printf("vector env N=%d: %.2f M steps/s\n", n, per_s / 1e6);
+    json_vec += ", \"vector_steps_per_s_" + std::to_string(n) + "\": " + std::to_string(per_s);
+    if (n == 256) vec256 = per_s;
+  }
+  (void)vec256;
+  std::printf("{\"steps_per_s\": %.0f, \"reset_us\": %.2f%s}\n", steps_per_s, reset_us,
+              json_vec.c_str());
+  return 0;
+}

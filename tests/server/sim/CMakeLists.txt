@@ -1,0 +1,15 @@
+add_executable(sim_tests
+  main.cc
+  config_test.cc
+  world_test.cc
+  sensor_test.cc
+  map_test.cc
+  rooms_generator_test.cc
+  map_file_test.cc
+  determinism_test.cc
+  vector_env_test.cc
+  render_test.cc
+)
+target_link_libraries(sim_tests PRIVATE svc_sim svc_warnings Catch2::Catch2)
+target_compile_definitions(sim_tests PRIVATE SVC_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")
+catch_discover_tests(sim_tests TEST_PREFIX "sim: ")
