@@ -14,14 +14,20 @@ BUILD_PACKAGES=(
   catch2 libcli11-dev
   clang clang-format libclang-rt-14-dev
 )
-RUNTIME_PACKAGES=(
+# The shared libraries the built programs load: what a slim runtime image needs.
+RUNTIME_LIBRARIES=(
+  libzmq5 libprotobuf32 libspdlog1.10 libfmt9
+  libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libopencv-videoio406
+)
+# The Python client, the comparison script and its plots.
+PYTHON_PACKAGES=(
   python3 python3-zmq python3-protobuf python3-numpy python3-matplotlib python3-pil
 )
 
 case "${1:-all}" in
   build) PACKAGES=("${BUILD_PACKAGES[@]}") ;;
-  runtime) PACKAGES=("${RUNTIME_PACKAGES[@]}") ;;
-  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${RUNTIME_PACKAGES[@]}") ;;
+  runtime) PACKAGES=("${RUNTIME_LIBRARIES[@]}" "${PYTHON_PACKAGES[@]}") ;;
+  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}") ;;
   *) echo "usage: $0 [all|build|runtime]" >&2; exit 2 ;;
 esac
 
