@@ -21,3 +21,14 @@ protobuf_generate(LANGUAGE python OUT_VAR SVC_PROTO_PY
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
   PROTOC_OUT_DIR ${SVC_PYTHON_DIR})
 add_custom_target(svc_proto_python ALL DEPENDS ${SVC_PROTO_PY})
+# protoc needs its output folder; a build tree whose python/ was deleted gets it back.
+add_custom_target(svc_python_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${SVC_PYTHON_DIR})
+add_dependencies(svc_proto_python svc_python_dir)
+
+# Installed with the C++ client (whose headers include svc.pb.h), in its CMake package.
+set_target_properties(svc_proto PROPERTIES EXPORT_NAME proto)
+install(TARGETS svc_proto EXPORT svc_clientTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT client)
+install(FILES ${SVC_PROTO_GEN_DIR}/svc/v1/svc.pb.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/svc/v1
+  COMPONENT client)
+install(FILES svc/v1/svc.proto DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/svc/v1 COMPONENT client)

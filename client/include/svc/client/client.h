@@ -52,6 +52,12 @@ struct ClientOptions {
   std::string curve_server_key;
   std::string curve_public_key;
   std::string curve_secret_key;
+  // Large batch replies are hundreds of KiB; glibc returns such buffers to the kernel on
+  // free and page-faults them back in on the next step, which costs more than the step
+  // (5-10 ms per 500 KiB reply on a paravirtualised VM). When true, the first Client raises
+  // the process's malloc mmap and trim thresholds (mallopt) so freed memory is kept for
+  // reuse. Set false if the program tunes malloc itself.
+  bool tune_allocator = true;
 };
 
 // The SPEC.md metrics of one copy's episode so far.
@@ -114,9 +120,13 @@ class Client {
   void close(std::uint64_t handle);
   std::chrono::nanoseconds ping();
 
+  // The same into `out`, reusing its buffers: a warm loop allocates nothing per step.
+  void step(std::uint64_t handle, std::span<const std::uint8_t> actions, Batch& out);
+
   // Pipelining, for stepping several servers at once: send now, collect later, in order.
   void send_step(std::uint64_t handle, std::span<const std::uint8_t> actions);
   Batch receive_step();
+  void receive_step(Batch& out);
 
   // One raw round trip (for tools and tests): fills request_id, returns the response.
   v1::Response call(v1::Request request);
@@ -130,6 +140,13 @@ class Client {
 
 // Sets an EnvConfig field by its name in svc.proto ("height", "generator"), the value as
 // text ("12", "rooms", "bump", "0.5"). Throws std::invalid_argument naming the field.
+// Enum values may be given in full ("GENERATOR_ROOMS"), by their short name in any case
+// ("rooms", "Bump", "gray") or by number. The extra name "map_file" reads a map file on this
+// machine into map_data (the server never reads files).
 void set_config_field(v1::EnvConfig& config, const std::string& name, const std::string& value);
+
+// An autoreset mode by name as set_config_field takes enums: "next_step", "same_step",
+// "disabled" or the full AUTORESET_MODE_ names. Throws std::invalid_argument.
+v1::AutoresetMode parse_autoreset_mode(const std::string& value);
 
 }  // namespace svc

@@ -44,6 +44,7 @@ class RemoteVectorEnv {
   int num_copies_ = 0;
   std::size_t observation_size_ = 0;
   Batch batch_;
+  std::vector<Batch> part_batches_;  // reused from step to step
 };
 
 }  // namespace svc

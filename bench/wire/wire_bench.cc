@@ -1,0 +1,258 @@
+// wire_bench: what the wire costs. (a) the floor: a bare ZeroMQ DEALER/ROUTER ping-pong with
+// the reply size of one step; (b) one environment stepped in lock-step; (c) batches of N
+// copies a request; (d) the server's resident memory holding 4096 copies of 100 x 100.
+// Every loop is bounded by time and count. Readable lines, then one JSON object.
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+#include <zmq.hpp>
+
+#include "server_process.h"
+#include "svc/client/client.h"
+
+namespace {
+
+namespace v1 = svc::v1;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+// Best of a few short windows: other work on the machine only ever slows a window down, so
+// the best one is the closest to what the code itself can do.
+constexpr auto kWindow = 400ms;
+constexpr int kWindows = 4;
+
+// Round trips per second of `round` over one window.
+template <typename F>
+double window_rate(F& round) {
+  const auto start = Clock::now();
+  long n = 0;
+  while (Clock::now() - start < kWindow && n < 50'000'000) {
+    for (int i = 0; i < 16; ++i) round();
+    n += 16;
+  }
+  return double(n) / std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+template <typename F>
+double per_second(F&& round, int warmup = 200) {
+  for (int i = 0; i < warmup; ++i) round();
+  double best = 0;
+  for (int w = 0; w < kWindows; ++w) best = std::max(best, window_rate(round));
+  return best;
+}
+
+// Two measurements whose ratio matters, their windows taken in turn so that a change in the
+// machine's load hits both alike.
+template <typename A, typename B>
+std::pair<double, double> per_second_interleaved(A&& a, B&& b, int warmup = 100) {
+  for (int i = 0; i < warmup; ++i) a(), b();
+  double best_a = 0, best_b = 0;
+  for (int w = 0; w < kWindows; ++w) {
+    best_a = std::max(best_a, window_rate(a));
+    best_b = std::max(best_b, window_rate(b));
+  }
+  return {best_a, best_b};
+}
+
+// The floor's far end, run as its own process like the server: a ROUTER answering every
+// message with `reply_size` bytes until it gets an empty message.
+int floor_echo(std::size_t reply_size, const std::string& endpoint_file) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  zmq::context_t context(1);
+  zmq::socket_t router(context, zmq::socket_type::router);
+  router.set(zmq::sockopt::linger, 0);
+  router.bind("tcp://127.0.0.1:*");
+  {
+    std::ofstream(endpoint_file + ".tmp") << router.get(zmq::sockopt::last_endpoint);
+    std::rename((endpoint_file + ".tmp").c_str(), endpoint_file.c_str());
+  }
+  const std::string reply(reply_size, 'r');
+  zmq::message_t id, body;
+  zmq::pollitem_t items[] = {{router.handle(), 0, ZMQ_POLLIN, 0}};
+  // Bounded: at most 10 minutes, should the parent never say stop.
+  const auto give_up = Clock::now() + 600s;
+  while (Clock::now() < give_up) {
+    zmq::poll(items, 1, 100ms);
+    while (router.recv(id, zmq::recv_flags::dontwait)) {
+      (void)router.recv(body);
+      if (body.size() == 0) return 0;
+      router.send(id, zmq::send_flags::sndmore);
+      router.send(zmq::buffer(reply));
+    }
+  }
+  return 0;
+}
+
+// The floor: round trips of `request_size` bytes answered with `reply_size` bytes by a
+// bare ROUTER in another process.
+class FloorEcho {
+ public:
+  FloorEcho(std::size_t request_size, std::size_t reply_size)
+      : request_(request_size, 'q'), dealer_(context_, zmq::socket_type::dealer) {
+    char dir[] = "/tmp/svc-wire-bench-XXXXXX";
+    if (!mkdtemp(dir)) throw std::runtime_error("mkdtemp failed");
+    dir_ = dir;
+    const std::string endpoint_file = dir_ + "/endpoint";
+    child_ = fork();
+    if (child_ == 0) {
+      execl("/proc/self/exe", "wire_bench", "--floor-echo", std::to_string(reply_size).c_str(),
+            endpoint_file.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::string endpoint;
+    for (int i = 0; i < 2000 && endpoint.empty(); ++i) {
+      std::this_thread::sleep_for(5ms);
+      std::ifstream(endpoint_file) >> endpoint;
+    }
+    if (endpoint.empty()) throw std::runtime_error("the floor's echo process did not start");
+    dealer_.set(zmq::sockopt::linger, 200);
+    dealer_.connect(endpoint);
+  }
+  ~FloorEcho() {
+    dealer_.send(zmq::message_t(), zmq::send_flags::dontwait);  // "stop"
+    kill(child_, SIGTERM);
+    waitpid(child_, nullptr, 0);
+    std::filesystem::remove_all(dir_);
+  }
+  void operator()() {
+    dealer_.send(zmq::buffer(request_));
+    (void)dealer_.recv(reply_);
+  }
+
+ private:
+  std::string request_;
+  zmq::context_t context_{1};
+  zmq::socket_t dealer_;
+  zmq::message_t reply_;
+  std::string dir_;
+  pid_t child_ = -1;
+};
+
+long rss_kib(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  }
+  return -1;
+}
+
+std::vector<std::uint8_t> random_actions(int n, std::uint32_t& state) {
+  std::vector<std::uint8_t> a(n);
+  // Moves only: STOP would end most episodes at once and measure resets instead of steps.
+  for (auto& x : a) x = std::uint8_t(((state = state * 1664525u + 1013904223u) >> 16) % 4);
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--floor-echo") {
+    return floor_echo(std::stoul(argv[2]), argv[3]);
+  }
+  // Any other arguments go to the server, e.g. --threads 1.
+  std::vector<std::string> server_args = {"--log-level", "warn", "--max-copies-total", "8192"};
+  for (int i = 1; i < argc; ++i) server_args.emplace_back(argv[i]);
+  svc::testing::ServerProcess server(SVC_SERVER_BINARY, server_args);
+  svc::Client client(server.endpoint());
+  std::printf("svc wire_bench against %s (svc-server %s, pid %d)\n", server.endpoint().c_str(),
+              client.hello().server_version().c_str(), int(server.pid()));
+  const v1::EnvConfig config;  // SPEC.md defaults: 100 x 100, 4 x 11 x 11 grey frames
+  v1::EnvConfig bump;
+  bump.set_collision(v1::COLLISION_BUMP);  // long episodes: steps, not resets, are measured
+
+  // The size of one step's exchange, for the floor.
+  const auto single = client.make(bump, 1, 1).handle;
+  client.reset(single);
+  v1::Request probe;
+  probe.mutable_step()->set_handle(single);
+  probe.mutable_step()->set_actions(std::string(1, '\0'));
+  const v1::Response probe_reply = client.call(probe);
+  probe.set_request_id(1);
+  const std::size_t request_size = probe.ByteSizeLong();
+  const std::size_t reply_size = probe_reply.ByteSizeLong();
+
+  svc::Batch batch;  // reused: the client's allocation-free path
+  std::uint32_t state = 1;
+  std::vector<std::vector<std::uint8_t>> one_actions;
+  for (int k = 0; k < 8; ++k) one_actions.push_back(random_actions(1, state));
+  int j = 0;
+  FloorEcho echo(request_size, reply_size);
+  const auto [floor, lockstep] =
+      per_second_interleaved(echo, [&] { client.step(single, one_actions[j++ & 7], batch); });
+  std::printf(
+      "(a) floor: bare ZeroMQ DEALER/ROUTER, %zu B request, %zu B reply: %.0f round trips/s"
+      " (%.1f us)\n",
+      request_size, reply_size, floor, 1e6 / floor);
+  std::printf("(b) lock-step, 1 env: %.0f steps/s (%.2f x floor)\n", lockstep, lockstep / floor);
+  client.close(single);
+
+  std::vector<std::pair<int, double>> batched;
+  double floor_256 = 0;
+  std::size_t reply_256 = 0;
+  for (int n : {1, 16, 64, 256, 1024}) {
+    const auto h = client.make(bump, n, 100).handle;
+    client.reset(h);
+    std::vector<std::vector<std::uint8_t>> actions;
+    for (int k = 0; k < 8; ++k) actions.push_back(random_actions(n, state));
+    int k = 0;
+    double requests = 0;
+    if (n == 256) {
+      v1::Request step;
+      step.set_request_id(1);
+      step.mutable_step()->set_handle(h);
+      step.mutable_step()->set_actions(std::string(n, '\0'));
+      const std::size_t reply = client.call(step).ByteSizeLong();
+      FloorEcho echo_256(step.ByteSizeLong(), reply);
+      std::tie(floor_256, requests) = per_second_interleaved(
+          echo_256, [&] { client.step(h, actions[k++ & 7], batch); }, 20);
+      reply_256 = reply;
+    } else {
+      requests = per_second([&] { client.step(h, actions[k++ & 7], batch); }, 20);
+    }
+    batched.emplace_back(n, requests * n);
+    std::printf("(c) batched, %4d copies/request: %10.0f env steps/s (%8.0f requests/s)\n", n,
+                requests * n, requests);
+    if (n == 256) {
+      std::printf("    floor at that reply size (%zu B): %.0f round trips/s (%.2f x)\n", reply_256,
+                  floor_256, requests / floor_256);
+    }
+    client.close(h);
+  }
+
+  // A fresh server, so that memory kept from the phases above does not count.
+  svc::testing::ServerProcess fresh(SVC_SERVER_BINARY, {"--log-level", "warn"});
+  svc::Client fresh_client(fresh.endpoint());
+  fresh_client.hello();
+  const long rss_before = rss_kib(fresh.pid());
+  const auto big = fresh_client.make(config, 4096, 7).handle;
+  fresh_client.reset(big);
+  fresh_client.step(big, random_actions(4096, state));
+  const long rss_4096 = rss_kib(fresh.pid());
+  std::printf("(d) server RSS: %.1f MiB idle, %.1f MiB with 4096 copies of 100x100\n",
+              rss_before / 1024.0, rss_4096 / 1024.0);
+  fresh_client.close(big);
+
+  std::printf(
+      "{\"floor_rtt_per_s\": %.0f, \"lockstep_steps_per_s\": %.0f, "
+      "\"lockstep_over_floor\": %.3f",
+      floor, lockstep, lockstep / floor);
+  for (const auto& [n, rate] : batched) std::printf(", \"batched_steps_per_s_%d\": %.0f", n, rate);
+  std::printf(", \"floor_rtt_per_s_256_copy_reply\": %.0f", floor_256);
+  std::printf(", \"server_rss_mib_idle\": %.1f, \"server_rss_mib_4096_copies\": %.1f}\n",
+              rss_before / 1024.0, rss_4096 / 1024.0);
+  return 0;
+}

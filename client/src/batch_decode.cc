@@ -1,0 +1,81 @@
+#include "batch_decode.h"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+namespace svc::detail {
+namespace {
+
+// resize + memcpy: assigning char iterators to a vector<uint8_t> would go byte by byte.
+void copy_bytes(const std::string& in, std::vector<std::uint8_t>& out) {
+  out.resize(in.size());
+  if (!in.empty()) std::memcpy(out.data(), in.data(), in.size());
+}
+
+template <typename Column>
+void expect_size(const Column& column, std::size_t n, const char* name) {
+  if (static_cast<std::size_t>(column.size()) != n) {
+    throw ProtocolError(std::string("malformed reply: ") + name + " has " +
+                        std::to_string(column.size()) + " entries for " + std::to_string(n) +
+                        " copies");
+  }
+}
+
+void decode_infos(const v1::Infos& in, std::size_t n, std::vector<Info>& out) {
+  expect_size(in.cleaned(), n, "infos.cleaned");
+  expect_size(in.dirt_left(), n, "infos.dirt_left");
+  expect_size(in.initial_dirt(), n, "infos.initial_dirt");
+  expect_size(in.steps(), n, "infos.steps");
+  expect_size(in.dirt_cleaned(), n, "infos.dirt_cleaned");
+  expect_size(in.efficiency(), n, "infos.efficiency");
+  expect_size(in.wasted_moves(), n, "infos.wasted_moves");
+  expect_size(in.heavy_entries(), n, "infos.heavy_entries");
+  expect_size(in.collisions(), n, "infos.collisions");
+  expect_size(in.coverage(), n, "infos.coverage");
+  expect_size(in.episode_return(), n, "infos.episode_return");
+  out.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int k = static_cast<int>(i);
+    out[i] = Info{in.cleaned(k),      in.dirt_left(k),  in.initial_dirt(k),  in.steps(k),
+                  in.dirt_cleaned(k), in.efficiency(k), in.wasted_moves(k),  in.heavy_entries(k),
+                  in.collisions(k),   in.coverage(k),   in.episode_return(k)};
+  }
+}
+
+}  // namespace
+
+void decode_batch(const v1::Batch& in, Batch& out) {
+  const std::size_t n = in.num_copies();
+  out.num_copies = static_cast<int>(n);
+  if (n == 0 || in.observations().size() % n != 0) {
+    throw ProtocolError("malformed reply: " + std::to_string(in.observations().size()) +
+                        " observation bytes for " + std::to_string(n) + " copies");
+  }
+  out.observation_size = in.observations().size() / n;
+  copy_bytes(in.observations(), out.observations);
+  expect_size(in.rewards(), n, "rewards");
+  expect_size(in.terminated(), n, "terminated");
+  expect_size(in.truncated(), n, "truncated");
+  out.rewards.resize(n);
+  std::memcpy(out.rewards.data(), in.rewards().data(), n * sizeof(float));
+  out.terminated.assign(in.terminated().begin(), in.terminated().end());
+  out.truncated.assign(in.truncated().begin(), in.truncated().end());
+  decode_infos(in.infos(), n, out.infos);
+
+  const std::size_t k = static_cast<std::size_t>(in.final_copies_size());
+  out.final_copies.assign(in.final_copies().begin(), in.final_copies().end());
+  if (std::any_of(out.final_copies.begin(), out.final_copies.end(),
+                  [n](int c) { return c < 0 || static_cast<std::size_t>(c) >= n; }) ||
+      in.final_observations().size() != k * out.observation_size) {
+    throw ProtocolError("malformed reply: final observations do not match final_copies");
+  }
+  copy_bytes(in.final_observations(), out.final_observations);
+  if (k > 0) {
+    decode_infos(in.final_infos(), k, out.final_infos);
+  } else {
+    out.final_infos.clear();
+  }
+}
+
+}  // namespace svc::detail

@@ -1,0 +1,30 @@
+# svc-server: the simulator served over ZeroMQ with protocol v1. Everything but the socket
+# loop is the library svc_server_core, so tests and fuzzers drive it in-process.
+find_package(cppzmq REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(svc_server_core STATIC
+  src/limits.cc
+  src/env_config.cc
+  src/batch_encoder.cc
+  src/worker_pool.cc
+  src/handle_table.cc
+  src/map_size_guard.cc
+  src/server_core.cc
+)
+add_library(svc::server_core ALIAS svc_server_core)
+target_include_directories(svc_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(svc_server_core
+  PUBLIC svc_sim svc_proto spdlog::spdlog Threads::Threads
+  PRIVATE svc_warnings)
+target_compile_definitions(svc_server_core PRIVATE SVC_VERSION="${PROJECT_VERSION}")
+
+add_executable(svc-server src/main.cc)
+target_link_libraries(svc-server PRIVATE svc_server_core cppzmq CLI11::CLI11 svc_warnings)
+install(TARGETS svc-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)
+
+# Starts a svc-server as a child process on a free loopback port: for tests and benchmarks.
+add_library(svc_server_process STATIC testing/server_process.cc)
+target_include_directories(svc_server_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing)
+target_link_libraries(svc_server_process PUBLIC svc_proto cppzmq PRIVATE svc_warnings)

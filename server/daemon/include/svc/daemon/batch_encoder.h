@@ -1,0 +1,46 @@
+// Writes a VectorEnv's last results into a protocol Batch, structure-of-arrays. The Batch is
+// sized once (`prepare_batch`, which hands back raw column pointers) and then filled copy
+// range by copy range (`encode_range`), so worker threads can fill disjoint ranges of the
+// same message without touching the message object itself; a reused message keeps its
+// buffers, so a warm step allocates nothing.
+#pragma once
+
+#include <cstdint>
+
+#include "svc/sim/vector_env.h"
+#include "svc/v1/svc.pb.h"
+
+namespace svc::daemon {
+
+// The per-copy columns of one Infos message, sized.
+struct InfoColumns {
+  std::uint32_t *cleaned, *dirt_left, *initial_dirt, *steps;
+  double *dirt_cleaned, *efficiency;
+  std::uint32_t *wasted_moves, *heavy_entries, *collisions;
+  double *coverage, *episode_return;
+
+  void put(const sim::EpisodeStats& stats, int at) const;
+};
+
+InfoColumns size_infos(int n, v1::Infos* infos);
+
+struct BatchColumns {
+  std::uint8_t* observations;
+  float* rewards;
+  bool *terminated, *truncated;
+  InfoColumns infos;
+};
+
+// Sizes every per-copy field of `out` to env.size() entries.
+BatchColumns prepare_batch(const sim::VectorEnv& env, v1::Batch* out);
+
+// Copies results [begin, end) of `env` into the columns of a prepared Batch.
+void encode_range(const sim::VectorEnv& env, int begin, int end, const BatchColumns& out);
+
+// The same-step mode's final observations and infos (empties them otherwise).
+void encode_finals(const sim::VectorEnv& env, v1::Batch* out);
+
+// prepare + encode everything + finals, on the calling thread.
+void encode_batch(const sim::VectorEnv& env, v1::Batch* out);
+
+}  // namespace svc::daemon
