@@ -1,0 +1,48 @@
+"""svc_client: Gymnasium-style Python clients for svc-server (protocol v1).
+
+    from svc_client import SvcEnv
+    with SvcEnv("tcp://127.0.0.1:5555", seed=1, height=12, width=12) as env:
+        obs, info = env.reset()
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+
+Needs Debian's python3-zmq, python3-protobuf and python3-numpy, and the generated
+``svc.v1.svc_pb2`` that the build writes beside this package into ``<build>/python``.
+"""
+
+import importlib as _importlib
+
+try:  # one clear message instead of a ModuleNotFoundError deep inside the package
+    for _module in ("zmq", "google.protobuf", "numpy"):
+        _importlib.import_module(_module)
+except ImportError as _exc:  # pragma: no cover - depends on the interpreter
+    raise ImportError(
+        f"svc_client needs pyzmq, protobuf and numpy ({_module} is missing): on Debian run "
+        "it with /usr/bin/python3 after 'apt-get install python3-zmq python3-protobuf "
+        "python3-numpy' (a pyenv or venv python3 does not see Debian's packages)") from _exc
+
+from ._proto import PROTOCOL_VERSION
+from .batch import INFO_KEYS
+from .config import config_fields
+from .curve import CurveKeys
+from .env import SvcEnv
+from .errors import (FailedPreconditionError, InternalError, InvalidArgumentError,
+                     NotFoundError, PermissionDeniedError, ProtocolError, ProtocolVersionError,
+                     ResetNeeded, ResourceExhaustedError, SvcError, SvcTimeout,
+                     UnauthenticatedError, UnimplementedError)
+from .spaces import HAVE_GYMNASIUM
+from .transport import DEFAULT_ADDRESS, Connection
+from .vector_env import SvcVectorEnv
+
+__version__ = "0.1.0"
+
+#: Action numbers, SPEC.md's order.
+UP, LEFT, RIGHT, DOWN, STOP = range(5)
+
+__all__ = [
+    "SvcEnv", "SvcVectorEnv", "Connection", "CurveKeys", "DEFAULT_ADDRESS", "PROTOCOL_VERSION", "INFO_KEYS",
+    "HAVE_GYMNASIUM", "config_fields", "SvcError", "SvcTimeout", "InvalidArgumentError",
+    "NotFoundError", "PermissionDeniedError", "ResourceExhaustedError",
+    "FailedPreconditionError", "UnimplementedError", "InternalError", "UnauthenticatedError",
+    "ProtocolError", "ProtocolVersionError", "ResetNeeded", "UP", "LEFT", "RIGHT", "DOWN",
+    "STOP", "__version__",
+]

@@ -1,0 +1,95 @@
+"""Decoding a ``svc.v1.Batch`` (the result of a reset or step) into numpy arrays.
+
+The wire format is structure-of-arrays so that decoding costs the same for 1 or 1024
+copies: the observations are one byte string, viewed here with ``numpy.frombuffer`` (no
+copy, hence read-only arrays), and each metric is one packed repeated field, turned into
+one array. Metric names are SPEC.md's; the proto's ``episode_return`` is ``"return"``
+(a Python keyword could not be a proto field name).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Dict, Sequence, Tuple
+
+import numpy as np
+
+__all__ = ["INFO_KEYS", "DecodedBatch", "decode_batch", "infos_arrays", "info_at"]
+
+#: SPEC.md's metric names, in its order, with the proto field each comes from.
+_INFO_FIELDS: Tuple[Tuple[str, str, Any], ...] = (
+    ("cleaned", "cleaned", np.uint32),
+    ("dirt_left", "dirt_left", np.uint32),
+    ("initial_dirt", "initial_dirt", np.uint32),
+    ("steps", "steps", np.uint32),
+    ("dirt_cleaned", "dirt_cleaned", np.float64),
+    ("efficiency", "efficiency", np.float64),
+    ("wasted_moves", "wasted_moves", np.uint32),
+    ("heavy_entries", "heavy_entries", np.uint32),
+    ("collisions", "collisions", np.uint32),
+    ("coverage", "coverage", np.float64),
+    ("return", "episode_return", np.float64),
+)
+INFO_KEYS: Tuple[str, ...] = tuple(name for name, _, _ in _INFO_FIELDS)
+
+
+def infos_arrays(infos: Any, count: int) -> Dict[str, np.ndarray]:
+    """One array of ``count`` entries per metric (missing entries read as 0)."""
+    out: Dict[str, np.ndarray] = {}
+    for name, proto_name, dtype in _INFO_FIELDS:
+        values = getattr(infos, proto_name)
+        array = np.zeros(count, dtype=dtype)
+        n = min(len(values), count)
+        if n:
+            array[:n] = np.fromiter(values, dtype=dtype, count=len(values))[:n]
+        out[name] = array
+    return out
+
+
+def info_at(arrays: Dict[str, np.ndarray], index: int) -> Dict[str, Any]:
+    """One copy's info as plain Python numbers (what a single Gymnasium env returns)."""
+    return {name: arrays[name][index].item() for name in INFO_KEYS}
+
+
+@dataclass
+class DecodedBatch:
+    """A Batch as arrays: ``observations[N, *shape]``, ``rewards[N]`` float32, flags bool."""
+
+    observations: np.ndarray
+    rewards: np.ndarray
+    terminated: np.ndarray
+    truncated: np.ndarray
+    infos: Dict[str, np.ndarray]
+    final_copies: np.ndarray
+    final_observations: np.ndarray
+    final_infos: Dict[str, np.ndarray]
+
+
+def _observations(data: bytes, count: int, shape: Sequence[int], what: str) -> np.ndarray:
+    flat = np.frombuffer(data, dtype=np.uint8)
+    expected = count * int(np.prod(shape, dtype=np.int64))
+    if flat.size != expected:
+        from .errors import ProtocolError
+        raise ProtocolError(f"the server sent {flat.size} bytes of {what} for {count} copies "
+                            f"of shape {tuple(shape)}, expected {expected}")
+    return flat.reshape((count, *shape))
+
+
+def decode_batch(batch: Any, shape: Sequence[int]) -> DecodedBatch:
+    """Decodes one Batch; ``shape`` is one copy's observation shape from the EnvSpec."""
+    n = batch.num_copies
+    finals = np.fromiter(batch.final_copies, dtype=np.int64, count=len(batch.final_copies))
+    return DecodedBatch(
+        observations=_observations(batch.observations, n, shape, "observations"),
+        rewards=np.fromiter(batch.rewards, dtype=np.float32, count=len(batch.rewards))
+        if len(batch.rewards) else np.zeros(n, dtype=np.float32),
+        terminated=np.fromiter(batch.terminated, dtype=bool, count=len(batch.terminated))
+        if len(batch.terminated) else np.zeros(n, dtype=bool),
+        truncated=np.fromiter(batch.truncated, dtype=bool, count=len(batch.truncated))
+        if len(batch.truncated) else np.zeros(n, dtype=bool),
+        infos=infos_arrays(batch.infos, n),
+        final_copies=finals,
+        final_observations=_observations(batch.final_observations, len(finals), shape,
+                                         "final observations"),
+        final_infos=infos_arrays(batch.final_infos, len(finals)),
+    )

@@ -1,0 +1,127 @@
+"""A server-side environment handle: make, reset, step, render and close over a Connection.
+
+Both SvcEnv (one copy) and SvcVectorEnv (N copies) are thin Gymnasium faces over this, so
+the wire logic - request building, batch decoding, the spec - lives in one place.
+"""
+
+from __future__ import annotations
+
+import secrets
+from typing import Any, Iterable, Optional, Tuple
+
+import numpy as np
+
+from ._proto import pb
+from .batch import DecodedBatch, decode_batch
+from .errors import InvalidArgumentError, ProtocolError, SvcError
+from .transport import Connection
+
+__all__ = ["RemoteHandle", "AUTORESET_MODES", "random_seed", "seed_or_random"]
+
+#: Gymnasium 1.x's autoreset mode names -> svc.proto's AutoresetMode.
+AUTORESET_MODES = {
+    "next_step": pb.AUTORESET_MODE_NEXT_STEP,
+    "same_step": pb.AUTORESET_MODE_SAME_STEP,
+    "disabled": pb.AUTORESET_MODE_DISABLED,
+}
+
+
+def random_seed() -> int:
+    """A fresh 63-bit seed, for ``seed=None`` (Gymnasium: "seeded from entropy")."""
+    return secrets.randbits(63)
+
+
+def _seed_value(seed: Any, what: str = "seed") -> int:
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+        raise InvalidArgumentError(f"{what} must be a non-negative integer, got {seed!r}",
+                                   field=what)
+    if not 0 <= int(seed) < 2**64:
+        raise InvalidArgumentError(f"{what} must be in 0 .. 2**64-1, got {seed}", field=what)
+    return int(seed)
+
+
+class RemoteHandle:
+    """One handle of ``num_copies`` copies on the server; its EnvSpec never changes."""
+
+    def __init__(self, connection: Connection, config: Any, num_copies: int, seed: int,
+                 autoreset: int) -> None:
+        self.connection = connection
+        request = pb.Request(make=pb.MakeRequest(config=config, num_copies=num_copies,
+                                                 seed=_seed_value(seed), autoreset=autoreset))
+        made = connection.call(request, "make")
+        self.handle: int = made.handle
+        self.spec: Any = made.spec
+        self.observation_shape: Tuple[int, ...] = tuple(int(s) for s in made.spec.observation_shape)
+        if made.spec.observation_dtype not in (pb.DTYPE_UINT8, pb.DTYPE_UNSPECIFIED):
+            raise ProtocolError(f"unsupported observation dtype {made.spec.observation_dtype}")
+        self.num_copies: int = made.spec.num_copies or num_copies
+        self.closed = False
+
+    def reset(self, seed: Optional[int] = None,
+              copies: Optional[Iterable[int]] = None) -> DecodedBatch:
+        """New episodes (all copies, or ``copies``); ``seed`` re-seeds copy i with seed + i."""
+        request = pb.ResetRequest(handle=self.handle)
+        if seed is not None:
+            request.seed = _seed_value(seed)
+        if copies is not None:
+            request.copies.extend(int(c) for c in copies)
+        reply = self.connection.call(pb.Request(reset=request), "reset")
+        return decode_batch(reply.batch, self.observation_shape)
+
+    def step(self, actions: np.ndarray) -> DecodedBatch:
+        """One step of every copy; ``actions`` is one integer per copy."""
+        if actions.shape != (self.num_copies,):
+            raise InvalidArgumentError(
+                f"expected {self.num_copies} actions, got an array of shape {actions.shape}",
+                field="actions")
+        if not np.issubdtype(actions.dtype, np.integer):
+            if not np.all(np.mod(actions, 1) == 0):
+                raise InvalidArgumentError("actions must be integers", field="actions")
+        if np.any(actions < 0) or np.any(actions > 255):
+            raise InvalidArgumentError(
+                f"actions must be in 0..{max(self.spec.num_actions, 1) - 1}, got {actions}",
+                field="actions")
+        request = pb.StepRequest(handle=self.handle, actions=actions.astype(np.uint8).tobytes())
+        reply = self.connection.call(pb.Request(step=request), "step")
+        return decode_batch(reply.batch, self.observation_shape)
+
+    def render(self, copy: int = 0) -> np.ndarray:
+        """The Figure 3 picture of one copy as uint8[H, W, 3] (raw RGB on the wire)."""
+        request = pb.RenderRequest(handle=self.handle, copy=copy, format=pb.RENDER_FORMAT_RGB)
+        reply = self.connection.call(pb.Request(render=request), "render")
+        channels = reply.channels or 3
+        if reply.format != pb.RENDER_FORMAT_RGB or \
+                len(reply.data) != reply.height * reply.width * channels:
+            raise ProtocolError(f"asked for raw RGB, got format {reply.format} with "
+                                f"{len(reply.data)} bytes for {reply.height}x{reply.width}")
+        return np.frombuffer(reply.data, dtype=np.uint8).reshape(reply.height, reply.width,
+                                                                 channels)
+
+    def close(self) -> None:
+        """Closes the handle on the server; idempotent, and quiet if the server is gone
+        (a dead server has no handle to leak, a live one reaps idle handles anyway)."""
+        if self.closed:
+            return
+        self.closed = True
+        if self.connection.closed:
+            return
+        try:
+            # A short deadline: close() runs on shutdown paths, often when the server is gone.
+            self.connection.call(pb.Request(close=pb.CloseRequest(handle=self.handle)), "close",
+                                 timeout=min(self.connection.timeout, 2.0))
+        except SvcError:  # SvcTimeout, NOT_FOUND after a restart: nothing left to close
+            pass
+
+    @staticmethod
+    def to_actions(actions: Any, count: int) -> np.ndarray:
+        """Any array-like of ``count`` integers -> a 1-d numpy array (checked by step())."""
+        array = np.asarray(actions)
+        if array.ndim == 0 and count == 1:
+            array = array.reshape(1)
+        return array
+
+
+def seed_or_random(seed: Optional[int]) -> int:
+    """The make seed: the user's, or a fresh random one (so two unseeded envs differ)."""
+    return random_seed() if seed is None else _seed_value(seed)
+

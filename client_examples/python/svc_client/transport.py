@@ -1,0 +1,227 @@
+"""One connection to an svc-server: request ids, deadlines, hello and Lazy Pirate reconnects.
+
+Why it is built this way:
+
+* A DEALER socket, one request in flight: the server answers every request exactly once
+  and in order, so matching by ``request_id`` is enough and replies to requests we gave up
+  on (after a timeout) are recognised and dropped instead of being taken for the answer to
+  a later request.
+* Every call has a deadline. The classic complaint about RL environment servers is a
+  client that hangs forever when the server dies; here a call returns or raises
+  :class:`SvcTimeout` within ``timeout`` seconds, whatever the server does.
+* After a timeout the socket is closed (its queue may hold a request the server will
+  never answer) and a fresh one is opened on the next call - the ZeroMQ guide's "Lazy
+  Pirate" - with the *same* routing id, because the server ties handles to the client's
+  identity: a reconnect to the same server keeps its handles, while a restarted server
+  says NOT_FOUND for them.
+* Hello first, on every fresh socket: a protocol mismatch is a clear error at connect,
+  not a garbled step later.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import time
+from typing import Any, Optional
+
+import zmq
+
+from ._proto import PROTOCOL_VERSION, pb
+from .curve import CurveKeys
+from .errors import (FailedPreconditionError, ProtocolError, ProtocolVersionError, SvcError,
+                     SvcTimeout, error_from_code)
+
+__all__ = ["Connection", "DEFAULT_ADDRESS", "CLIENT_NAME"]
+
+DEFAULT_ADDRESS = "tcp://127.0.0.1:5555"
+CLIENT_NAME = "svc_client-python 0.1.0"
+
+
+def _code_name(code: int) -> str:
+    try:
+        return pb.Error.Code.Name(code)
+    except ValueError:
+        return str(code)
+
+
+class Connection:
+    """A request/reply channel to one server. Not thread-safe: one caller at a time.
+
+    ``timeout`` (seconds) bounds every call, including the hello a fresh socket needs.
+    ``connect=True`` says hello at once, so a wrong address or version fails here.
+    ``curve``: CurveZMQ keys for a server that requires them (see svc_client.curve).
+    """
+
+    def __init__(self, address: str = DEFAULT_ADDRESS, timeout: float = 10.0,
+                 client_name: str = CLIENT_NAME, connect: bool = True,
+                 context: Optional[zmq.Context] = None,
+                 curve: Optional[CurveKeys] = None) -> None:
+        if timeout <= 0:
+            raise ValueError(f"timeout must be positive seconds, got {timeout}")
+        self.address = address
+        self.timeout = float(timeout)
+        self.client_name = client_name
+        self.curve = curve
+        # A routing id of our own (not ZeroMQ's) so that it survives reconnects. ZeroMQ
+        # reserves ids starting with a zero byte.
+        self.routing_id: bytes = b"py-" + os.urandom(12).hex().encode()
+        self._context = context or zmq.Context.instance()
+        self._socket: Optional[zmq.Socket] = None
+        self._ids = itertools.count(1)
+        self._said_hello = False
+        self._closed = False
+        self._budget = self.timeout
+        #: The server's HelloResponse (version, limits) after the last hello.
+        self.server_hello: Optional[Any] = None
+        #: How many times a socket was dropped after a timeout (for logs and tests).
+        self.reconnects = 0
+        #: How many late answers to given-up requests were recognised and dropped.
+        self.stale_replies = 0
+        if connect:
+            try:
+                self.hello()
+            except BaseException:
+                self._drop_socket()
+                raise
+
+    # -- socket life ----------------------------------------------------------------------
+
+    def _open(self) -> zmq.Socket:
+        if self._closed:
+            raise SvcError("the connection is closed", code="FAILED_PRECONDITION")
+        if self._socket is None:
+            sock = self._context.socket(zmq.DEALER)
+            sock.setsockopt(zmq.LINGER, 0)
+            sock.setsockopt(zmq.ROUTING_ID, self.routing_id)
+            if self.curve is not None:
+                self.curve.apply(sock)
+            sock.connect(self.address)
+            self._socket = sock
+            self._said_hello = False
+        return self._socket
+
+    def _drop_socket(self) -> None:
+        """Lazy Pirate: forget the socket and whatever is queued in it."""
+        if self._socket is not None:
+            self._socket.close(linger=0)
+            self._socket = None
+        self._said_hello = False
+
+    def close(self) -> None:
+        """Closes the socket; idempotent. Handles are not closed here (see SvcEnv.close)."""
+        self._drop_socket()
+        self._closed = True
+
+    @property
+    def closed(self) -> bool:
+        """True after close()."""
+        return self._closed
+
+    # -- requests -------------------------------------------------------------------------
+
+    def hello(self, protocol_version: int = PROTOCOL_VERSION,
+              timeout: Optional[float] = None) -> Any:
+        """Says hello on the current (or a fresh) socket and checks the server's version.
+
+        ``protocol_version`` other than ours is only for testing a server's refusal.
+        """
+        self._budget = self.timeout if timeout is None else timeout
+        return self._hello(time.monotonic() + self._budget, protocol_version)
+
+    def _hello(self, deadline: float, protocol_version: int = PROTOCOL_VERSION) -> Any:
+        request = pb.Request(hello=pb.HelloRequest(protocol_version=protocol_version,
+                                                   client_name=self.client_name))
+        try:
+            reply = self._round_trip(request, "hello", deadline)
+        except FailedPreconditionError as exc:
+            raise ProtocolVersionError(
+                f"the server at {self.address} refused protocol version {protocol_version}: "
+                f"{exc.message}", field=exc.field) from exc
+        if reply.protocol_version != protocol_version:
+            self._drop_socket()
+            raise ProtocolVersionError(
+                f"the server at {self.address} speaks protocol version "
+                f"{reply.protocol_version}, this client speaks {protocol_version}; "
+                "use a client and server of the same release")
+        self.server_hello = reply
+        self._said_hello = True
+        return reply
+
+    def call(self, request: Any, expect: str, timeout: Optional[float] = None) -> Any:
+        """Sends ``request`` (a pb.Request without id) and returns the ``expect`` result.
+
+        Raises the SvcError subclass of a server Error, SvcTimeout after the deadline
+        (the whole call, a needed hello included), ProtocolError for a wrong reply kind.
+        """
+        self._budget = self.timeout if timeout is None else timeout
+        deadline = time.monotonic() + self._budget
+        if not self._said_hello:
+            self._hello(deadline)
+        return self._round_trip(request, expect, deadline)
+
+    def ping(self, payload: bytes = b"", timeout: Optional[float] = None) -> float:
+        """Round-trip time in seconds of a ping that touches no handle."""
+        start = time.monotonic()
+        reply = self.call(pb.Request(ping=pb.PingRequest(payload=payload)), "ping", timeout)
+        if reply.payload != payload:
+            raise ProtocolError("the server's ping reply does not echo the payload")
+        return time.monotonic() - start
+
+    def _round_trip(self, request: Any, expect: str, deadline: float) -> Any:
+        sock = self._open()
+        request_id = next(self._ids)
+        request.request_id = request_id
+        data = request.SerializeToString()
+        while True:  # a DEALER with a connect()ed endpoint queues; this only waits on HWM
+            try:
+                sock.send(data, zmq.NOBLOCK)
+                break
+            except zmq.Again:
+                self._wait(sock, zmq.POLLOUT, deadline, expect)
+        while True:
+            self._wait(sock, zmq.POLLIN, deadline, expect)
+            frames = sock.recv_multipart(zmq.NOBLOCK)
+            response = pb.Response()
+            try:
+                # A REQ-style empty delimiter may precede the message: the body is last.
+                response.ParseFromString(frames[-1])
+            except Exception as exc:  # google.protobuf.message.DecodeError
+                self._drop_socket()
+                raise ProtocolError(f"the peer at {self.address} sent something that is not "
+                                    "an svc protocol v1 Response") from exc
+            which = response.WhichOneof("payload")
+            if response.request_id != request_id and not (
+                    response.request_id == 0 and which == "error"):
+                self.stale_replies += 1  # the late answer to a request we gave up on
+                continue
+            break
+        if which == "error":
+            err = response.error
+            raise error_from_code(_code_name(err.code), err.message, err.field)
+        if which != expect:
+            raise ProtocolError(f"asked for {expect}, the server answered {which}")
+        return getattr(response, which)
+
+    def _wait(self, sock: zmq.Socket, event: int, deadline: float, what: str) -> None:
+        remaining = deadline - time.monotonic()
+        if remaining > 0 and sock.poll(max(1, int(remaining * 1000)), event):
+            return
+        self._drop_socket()
+        self.reconnects += 1
+        hint = ("is svc-server running there, and is the server key right?" if self.curve
+                else "is svc-server running there?")
+        raise SvcTimeout(f"no answer to {what} from {self.address} within "
+                         f"{self._budget:g} s; {hint}")
+
+    def __enter__(self) -> "Connection":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        try:
+            self._drop_socket()
+        except Exception:  # interpreter shutdown: zmq may already be gone
+            pass
