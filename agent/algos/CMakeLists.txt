@@ -1,0 +1,25 @@
+# The agents (svc_agents): the Agent interface, the algorithms, the training and evaluation
+# loops and the --algo registry. They reach the environment only through svc_client.
+add_library(svc_agents STATIC
+  src/parameters.cc
+  src/features.cc
+  src/categorical.cc
+  src/registry.cc
+  src/builtin_agents.cc
+  src/random_agent.cc
+  src/replay_memory.cc
+  src/svc_a2c_networks.cc
+  src/svc_a2c.cc
+  src/a2c.cc
+  src/reinforce.cc
+  src/trainer.cc
+  src/evaluator.cc
+)
+add_library(svc::agents ALIAS svc_agents)
+target_include_directories(svc_agents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(svc_agents PUBLIC svc_nn svc_client PRIVATE svc_warnings)
+if(TARGET svc_planner)
+  target_sources(svc_agents PRIVATE src/greedy_agent.cc)
+  target_compile_definitions(svc_agents PRIVATE SVC_HAVE_PLANNER)
+  target_link_libraries(svc_agents PRIVATE svc_planner)
+endif()

@@ -1,0 +1,59 @@
+// Synchronous advantage actor-critic (Mnih et al. 2016, "A2C"), the way Stable-Baselines3
+// does it: every copy of the vector environment steps n_steps times, then one update on the
+// n_steps x copies samples with n-step returns (bootstrapped from the critic at the end of
+// the rollout, and also where an episode was truncated: a time limit is not a terminal
+// state), an entropy bonus, a value loss, RMSprop and global gradient-norm clipping.
+//
+// Parameters (SB3's defaults unless noted): n_steps 5, gamma 0.99, lr 7e-4, vf_coef 0.5,
+// ent_coef 0.01 (SB3 0.0; Mnih et al. 0.01), max_grad_norm 0.5, rms_alpha 0.99, rms_eps 1e-5,
+// hidden1 256, hidden2 64 (separate actor and critic MLPs, ReLU), reward_scale 0.1 (rewards
+// are multiplied by it for learning only: a wall costs -1 per dirt cell left, tens of reward
+// units, and would swamp the clipped gradient), with_stop 0 (the four moves, as the random walk),
+// onehot 1 and frames 1 (input: features.h).
+#pragma once
+
+#include <vector>
+
+#include "svc/agent/agent.h"
+#include "svc/agent/features.h"
+#include "svc/agent/registry.h"
+#include "svc/nn/rmsprop.h"
+#include "svc/nn/rng.h"
+#include "svc/nn/sequential.h"
+
+namespace svc::agent {
+
+class A2c : public Agent {
+ public:
+  explicit A2c(AgentOptions& options);
+  std::string_view algorithm() const override { return "a2c"; }
+  void act(const Observations& observations, std::span<std::uint8_t> actions) override;
+  void observe(const Transition& transition) override;
+  bool learns() const override { return true; }
+  void set_training(bool training) override { training_ = training; }
+  std::uint64_t updates() const override { return updates_; }
+  void save(nn::CheckpointWriter& writer) override;
+  void load(const nn::CheckpointReader& reader) override;
+
+ private:
+  void update();
+
+  int n_steps_;
+  double gamma_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
+  nn::Sequential actor_, critic_;
+  nn::RmsProp optimizer_;
+  nn::Rng rng_;
+  FeatureSpec features_;
+  bool training_ = true;
+  std::uint64_t updates_ = 0;
+
+  // The rollout so far: per step, the copies' inputs, actions, rewards, flags and next inputs.
+  struct Step {
+    nn::Matrix states, next_states;
+    std::vector<std::uint8_t> actions, terminated, truncated;
+    std::vector<float> rewards;
+  };
+  std::vector<Step> rollout_;
+};
+
+}  // namespace svc::agent

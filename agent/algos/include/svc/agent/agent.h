@@ -1,0 +1,61 @@
+// What every agent is to the programs that drive it: given the observations of all copies of
+// a vector environment it answers one action each (act), and it is told what each action led
+// to (observe). A learner learns inside observe(); a planner may keep per-copy memory and
+// forget it when a copy's episode ends. The driver owns the environment, so an agent never
+// talks to a server and every agent is driven - and measured - the same way.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+namespace svc::nn {
+class CheckpointWriter;
+class CheckpointReader;
+}  // namespace svc::nn
+
+namespace svc::agent {
+
+// The observations of `count` copies, each `size` bytes (uint8[frames][side][side]).
+struct Observations {
+  std::span<const std::uint8_t> data;
+  int count = 0;
+  std::size_t size = 0;
+  std::span<const std::uint8_t> operator[](int copy) const {
+    return data.subspan(static_cast<std::size_t>(copy) * size, size);
+  }
+};
+
+// One step of every copy.
+struct Transition {
+  Observations observations;  // what act() was given
+  std::span<const std::uint8_t> actions;
+  std::span<const float> rewards;
+  std::span<const std::uint8_t> terminated, truncated;
+  // Where each action led; for a copy whose episode just ended, that episode's last
+  // observation (the next act() sees the new episode's first one instead).
+  Observations next_observations;
+};
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  virtual std::string_view algorithm() const = 0;
+
+  // One action per copy (0 UP, 1 LEFT, 2 RIGHT, 3 DOWN, 4 STOP).
+  virtual void act(const Observations& observations, std::span<std::uint8_t> actions) = 0;
+  // Called after every step with the step's outcome, in training and evaluation alike.
+  virtual void observe(const Transition& /*transition*/) {}
+
+  // A learner learns from observe() only in training mode; evaluation freezes it.
+  virtual bool learns() const { return false; }
+  virtual void set_training(bool /*training*/) {}
+  virtual std::uint64_t updates() const { return 0; }  // gradient updates so far
+
+  // The learned state, for checkpoints (the driver adds the algorithm and its parameters).
+  virtual void save(nn::CheckpointWriter& /*writer*/) {}
+  virtual void load(const nn::CheckpointReader& /*reader*/) {}
+};
+
+}  // namespace svc::agent

@@ -1,0 +1,28 @@
+// Evaluation: `episodes` episodes, episode k on the map of seed + k (so two agents evaluated
+// with the same seed face the same maps), the agent frozen. Copies run episodes in rounds:
+// copy i of a round starting at episode k resets with seed k + i, and only its first
+// episode counts.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "svc/agent/agent.h"
+#include "svc/client/vector_env.h"
+
+namespace svc::agent {
+
+struct EpisodeResult {
+  std::uint64_t seed = 0;
+  Info info;  // SPEC.md's metrics at the episode's end
+};
+
+std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int episodes,
+                                    std::uint64_t seed);
+
+// SPEC.md's episode metrics by their names, in CSV column order, and one's value.
+const std::vector<std::string>& metric_names();
+double metric(const Info& info, const std::string& name);
+
+}  // namespace svc::agent

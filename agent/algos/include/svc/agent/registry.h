@@ -1,0 +1,49 @@
+// The --algo names of svc-agent and how to make each agent. Built-in agents are registered
+// by register_builtin_agents(); another component (the greedy planner) adds its own with
+// add(), so the program needs no change to offer a new agent.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "svc/agent/agent.h"
+#include "svc/agent/parameters.h"
+#include "svc/v1/svc.pb.h"
+
+namespace svc::agent {
+
+struct AgentOptions {
+  v1::EnvSpec spec;        // of one copy: observation shape, actions, configuration
+  int num_copies = 1;      // copies the agent acts for at once
+  std::uint64_t seed = 0;  // weights, dropout and action sampling
+  Parameters parameters;   // --param name=value
+};
+
+using AgentFactory = std::function<std::unique_ptr<Agent>(AgentOptions&)>;
+
+class Registry {
+ public:
+  void add(const std::string& name, const std::string& description, AgentFactory factory);
+  // Throws std::invalid_argument for an unknown name (listing the known ones) or a parameter
+  // the agent does not take.
+  std::unique_ptr<Agent> make(const std::string& name, AgentOptions& options) const;
+  bool has(const std::string& name) const { return entries_.count(name) != 0; }
+  std::vector<std::string> names() const;
+  const std::string& description(const std::string& name) const;
+
+ private:
+  struct Entry {
+    std::string description;
+    AgentFactory factory;
+  };
+  std::map<std::string, Entry> entries_;
+};
+
+// random, reinforce, svc-a2c, a2c (and greedy when the planner is built).
+void register_builtin_agents(Registry& registry);
+
+}  // namespace svc::agent

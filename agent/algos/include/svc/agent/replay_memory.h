@@ -1,0 +1,41 @@
+// SVC-A2C's memory of (state, action probabilities, reward, next state, end) tuples: a ring
+// buffer of fixed capacity (the oldest tuple goes first) sampled uniformly. Observations are
+// kept as their bytes, four times smaller than the network's float input.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "svc/nn/rng.h"
+#include "svc/nn/scalar.h"
+
+namespace svc::agent {
+
+struct ReplayBatch {
+  nn::Matrix states, probabilities, next_states;  // one column per sample
+  nn::Matrix rewards, ends;                       // 1 x batch
+};
+
+class ReplayMemory {
+ public:
+  ReplayMemory(std::size_t capacity, std::size_t observation_size, int num_actions);
+
+  void push(std::span<const std::uint8_t> state, std::span<const nn::Scalar> probabilities,
+            float reward, std::span<const std::uint8_t> next_state, bool end);
+  // `batch_size` tuples drawn uniformly with replacement; the memory must not be empty.
+  ReplayBatch sample(int batch_size, nn::Rng& rng) const;
+
+  std::size_t size() const { return size_; }
+  std::size_t capacity() const { return capacity_; }
+
+ private:
+  std::size_t capacity_, observation_size_;
+  int num_actions_;
+  std::size_t next_ = 0, size_ = 0;
+  std::vector<std::uint8_t> states_, next_states_, ends_;
+  std::vector<nn::Scalar> probabilities_;
+  std::vector<float> rewards_;
+};
+
+}  // namespace svc::agent

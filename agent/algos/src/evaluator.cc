@@ -1,0 +1,74 @@
+#include "svc/agent/evaluator.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace svc::agent {
+
+std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int episodes,
+                                    std::uint64_t seed) {
+  if (env.spec().autoreset() != v1::AUTORESET_MODE_SAME_STEP)
+    throw std::invalid_argument("evaluate: the vector environment must use same-step autoreset");
+  agent.set_training(false);
+  const int copies = env.num_copies();
+  const std::size_t size = env.observation_size();
+  std::vector<EpisodeResult> results;
+  std::vector<std::uint8_t> current, next, actions(copies);
+
+  for (int first = 0; first < episodes; first += copies) {
+    const int in_round = std::min(copies, episodes - first);
+    current = env.reset(seed + static_cast<std::uint64_t>(first)).observations;
+    std::vector<int> done(copies, 0);
+    std::vector<EpisodeResult> round(in_round);
+    int remaining = in_round;
+    // Every episode ends by max_steps at the latest; the bound only guards a broken server.
+    const std::uint64_t bound =
+        std::uint64_t{env.spec().max_steps() ? env.spec().max_steps() : 20000} + 1;
+    for (std::uint64_t step = 0; remaining > 0 && step < bound; ++step) {
+      const Observations obs{current, copies, size};
+      agent.act(obs, actions);
+      const Batch& b = env.step(actions);
+      next = b.observations;
+      for (std::size_t k = 0; k < b.final_copies.size(); ++k) {
+        const int c = b.final_copies[k];
+        std::copy_n(b.final_observations.begin() + static_cast<std::ptrdiff_t>(k * size), size,
+                    next.begin() + static_cast<std::ptrdiff_t>(c * size));
+        if (c < in_round && !done[c]) {
+          done[c] = 1;
+          --remaining;
+          round[c] = {seed + static_cast<std::uint64_t>(first + c), b.final_infos[k]};
+        }
+      }
+      agent.observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
+                               Observations{next, copies, size}});
+      current = b.observations;
+    }
+    if (remaining > 0) throw std::runtime_error("evaluate: an episode did not end by max_steps");
+    results.insert(results.end(), round.begin(), round.end());
+  }
+  return results;
+}
+
+const std::vector<std::string>& metric_names() {
+  static const std::vector<std::string> names = {
+      "cleaned",      "dirt_left",     "initial_dirt", "steps",    "dirt_cleaned", "efficiency",
+      "wasted_moves", "heavy_entries", "collisions",   "coverage", "return"};
+  return names;
+}
+
+double metric(const Info& i, const std::string& name) {
+  if (name == "cleaned") return i.cleaned;
+  if (name == "dirt_left") return i.dirt_left;
+  if (name == "initial_dirt") return i.initial_dirt;
+  if (name == "steps") return i.steps;
+  if (name == "dirt_cleaned") return i.dirt_cleaned;
+  if (name == "efficiency") return i.efficiency;
+  if (name == "wasted_moves") return i.wasted_moves;
+  if (name == "heavy_entries") return i.heavy_entries;
+  if (name == "collisions") return i.collisions;
+  if (name == "coverage") return i.coverage;
+  if (name == "return") return i.episode_return;
+  throw std::invalid_argument("unknown metric " + name);
+}
+
+}  // namespace svc::agent

@@ -1,0 +1,64 @@
+#include "svc/agent/features.h"
+
+#include <array>
+
+namespace svc::agent {
+namespace {
+
+constexpr int kKinds = 5;
+
+// Grey level -> one-hot channel (SPEC.md's table), -1 for the robot and unknown levels.
+constexpr std::array<std::int8_t, 256> make_channels() {
+  std::array<std::int8_t, 256> c{};
+  for (auto& x : c) x = -1;
+  c[0] = 0;    // WALL
+  c[29] = 1;   // HEAVY_DIRT
+  c[150] = 2;  // DIRT
+  c[255] = 3;  // CLEAN
+  c[226] = 4;  // VISITED
+  return c;
+}
+constexpr auto kChannel = make_channels();
+
+}  // namespace
+
+int FeatureSpec::inputs() const {
+  return encoding == Encoding::kGray ? frames * frame_cells : frames_used * frame_cells * kKinds;
+}
+
+void to_features(std::span<const std::uint8_t> observation, nn::Matrix& out, Eigen::Index column) {
+  constexpr nn::Scalar kScale = nn::Scalar(1) / nn::Scalar(255);
+  nn::Scalar* dst = out.col(column).data();
+  for (std::size_t i = 0; i < observation.size(); ++i)
+    dst[i] = static_cast<nn::Scalar>(observation[i]) * kScale;
+}
+
+nn::Matrix to_features(const Observations& observations) {
+  nn::Matrix out(static_cast<Eigen::Index>(observations.size), observations.count);
+  for (int i = 0; i < observations.count; ++i) to_features(observations[i], out, i);
+  return out;
+}
+
+void to_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
+                 nn::Matrix& out, Eigen::Index column) {
+  if (spec.encoding == Encoding::kGray) return to_features(observation, out, column);
+  auto col = out.col(column);
+  col.setZero();
+  const int first = spec.frames - spec.frames_used;  // frames are oldest first
+  for (int f = 0; f < spec.frames_used; ++f) {
+    const std::uint8_t* frame = observation.data() + (first + f) * spec.frame_cells;
+    const Eigen::Index base = Eigen::Index{f} * spec.frame_cells * kKinds;
+    for (int cell = 0; cell < spec.frame_cells; ++cell) {
+      const int ch = kChannel[frame[cell]];
+      if (ch >= 0) col(base + Eigen::Index{ch} * spec.frame_cells + cell) = 1;
+    }
+  }
+}
+
+nn::Matrix to_features(const Observations& observations, const FeatureSpec& spec) {
+  nn::Matrix out(spec.inputs(), observations.count);
+  for (int i = 0; i < observations.count; ++i) to_features(observations[i], spec, out, i);
+  return out;
+}
+
+}  // namespace svc::agent

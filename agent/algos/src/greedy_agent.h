@@ -1,0 +1,25 @@
+// The greedy planner (agent/planner) as an Agent: one planner per copy, forgetting its map
+// when the copy's episode ends. Built only when svc_planner exists.
+#pragma once
+
+#include <vector>
+
+#include "svc/agent/agent.h"
+#include "svc/agent/greedy_planner.h"
+#include "svc/agent/registry.h"
+
+namespace svc::agent {
+
+class GreedyAgent : public Agent {
+ public:
+  explicit GreedyAgent(AgentOptions& options);
+  std::string_view algorithm() const override { return "greedy"; }
+  void act(const Observations& observations, std::span<std::uint8_t> actions) override;
+  void observe(const Transition& transition) override;
+
+ private:
+  GreedyPlannerOptions planner_options_;
+  std::vector<GreedyPlanner> planners_;
+};
+
+}  // namespace svc::agent

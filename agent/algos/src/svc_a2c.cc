@@ -1,0 +1,189 @@
+#include "svc/agent/svc_a2c.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "spec_sizes.h"
+#include "svc/agent/categorical.h"
+#include "svc/agent/features.h"
+#include "svc/nn/checkpoint.h"
+#include "svc/nn/gradient.h"
+#include "svc/nn/mse.h"
+
+namespace svc::agent {
+namespace {
+
+SvcA2cArchitecture architecture(AgentOptions& o) {
+  SvcA2cArchitecture a;
+  a.inputs = observation_inputs(o.spec);
+  a.actions = action_count(o.spec);
+  a.dropout = o.parameters.number("dropout", 0.4);
+  a.hidden1 = o.parameters.integer("hidden1", 512);
+  a.hidden2 = o.parameters.integer("hidden2", 32);
+  return a;
+}
+
+// replay_sampled: 1 keeps the executed action, 0 the probabilities (the paper's memory).
+SvcA2c::ReplayAction replay_action(AgentOptions& o) {
+  const int v = o.parameters.integer("replay_sampled", 1);
+  if (v == 1) return SvcA2c::ReplayAction::kSampled;
+  if (v == 0) return SvcA2c::ReplayAction::kProbabilities;
+  throw std::invalid_argument("svc-a2c: replay_sampled must be 0 or 1");
+}
+
+void copy_weights(const std::vector<nn::Parameter>& to, const std::vector<nn::Parameter>& from) {
+  nn::soft_update(to, from, 1.0);
+}
+
+}  // namespace
+
+SvcA2c::SvcA2c(AgentOptions& o)
+    : arch_(architecture(o)),
+      gamma_(o.parameters.number("gamma", 0.95)),
+      tau_(o.parameters.number("tau", 0.01)),
+      ent_coef_(o.parameters.number("ent_coef", 0.0)),
+      reward_scale_(o.parameters.number("reward_scale", 0.1)),
+      batch_size_(o.parameters.integer("batch", 32)),
+      warmup_(o.parameters.integer("warmup", 256)),
+      train_every_(o.parameters.integer("train_every", 1)),
+      replay_action_(replay_action(o)),
+      vertices_(o.parameters.integer("critic_vertices", 1) != 0),
+      explore_eps_(o.parameters.number("explore_eps", 0.0)),
+      input_centre_(o.parameters.number("input_centre", 0.5)),
+      rng_(o.seed),
+      actor_(make_svc_a2c_actor(arch_, rng_, o.seed + 1)),
+      target_actor_(make_svc_a2c_actor(arch_, rng_, o.seed + 11)),
+      critic_(arch_, rng_, o.seed + 21),
+      target_critic_(arch_, rng_, o.seed + 31),
+      actor_optimizer_({.learning_rate = o.parameters.number("actor_lr", 1e-4)}),
+      critic_optimizer_({.learning_rate = o.parameters.number("critic_lr", 1e-3)}),
+      memory_(static_cast<std::size_t>(o.parameters.integer("memory", 50000)),
+              static_cast<std::size_t>(arch_.inputs), arch_.actions) {
+  // The targets start as copies of the models they follow.
+  copy_weights(target_actor_.parameters(), actor_.parameters());
+  copy_weights(target_critic_.parameters(), critic_.parameters());
+  if (batch_size_ < 1 || train_every_ < 1)
+    throw std::invalid_argument("svc-a2c: batch and train_every must be at least 1");
+}
+
+void SvcA2c::act(const Observations& observations, std::span<std::uint8_t> actions) {
+  // Acting is prediction, as Keras' predict(): no dropout.
+  nn::Matrix x = to_features(observations);
+  centre(x);
+  last_probabilities_ = actor_.forward(x, nn::Mode::kEval);
+  for (int i = 0; i < observations.count; ++i) {
+    // Exploration: a uniform move (never STOP, which ends the episode), with probability
+    // explore_eps during training and always while the memory warms up.
+    if (training_ && (memory_.size() < static_cast<std::size_t>(warmup_) ||
+                      (explore_eps_ > 0 && rng_.uniform() < explore_eps_)))
+      actions[i] = static_cast<std::uint8_t>(
+          rng_.below(static_cast<std::uint32_t>(std::min(4, arch_.actions))));
+    else
+      actions[i] = sample_categorical(last_probabilities_, i, rng_);
+  }
+}
+
+void SvcA2c::observe(const Transition& t) {
+  if (!training_) return;
+  // The critic's action input for each tuple: the executed action as a vertex of the
+  // simplex (one-hot), or - the paper's literal memory - the probabilities it was drawn from.
+  std::vector<nn::Scalar> one_hot(static_cast<std::size_t>(arch_.actions));
+  for (int i = 0; i < t.observations.count; ++i) {
+    std::span<const nn::Scalar> p(last_probabilities_.col(i).data(), one_hot.size());
+    if (replay_action_ == ReplayAction::kSampled) {
+      std::fill(one_hot.begin(), one_hot.end(), nn::Scalar(0));
+      one_hot.at(t.actions[i]) = 1;
+      p = one_hot;
+    }
+    memory_.push(t.observations[i], p, static_cast<float>(reward_scale_ * t.rewards[i]),
+                 t.next_observations[i], t.terminated[i] != 0);
+  }
+  ++vector_steps_;
+  if (memory_.size() >= static_cast<std::size_t>(std::max(warmup_, batch_size_)) &&
+      vector_steps_ % static_cast<std::uint64_t>(train_every_) == 0)
+    train_batch();
+}
+
+void SvcA2c::centre(nn::Matrix& x) const {
+  if (input_centre_ != 0) x.array() -= static_cast<nn::Scalar>(input_centre_);
+}
+
+void SvcA2c::train_batch() {
+  ReplayBatch b = memory_.sample(batch_size_, rng_);
+  centre(b.states);
+  centre(b.next_states);
+  const auto n = static_cast<nn::Scalar>(batch_size_);
+
+  // Critic: y = r + gamma * Q_target(s', pi_target(s')), y = r at the end.
+  const nn::Matrix next_p = target_actor_.forward(b.next_states, nn::Mode::kEval);
+  const nn::Matrix next_q =
+      vertices_ ? (next_p.array() * target_critic_.vertex_values(b.next_states, nn::Mode::kEval)
+                                        .array())
+                      .colwise()
+                      .sum()
+                      .matrix()
+                : target_critic_.forward(b.next_states, next_p, nn::Mode::kEval);
+  const nn::Matrix y =
+      (b.rewards.array() + static_cast<nn::Scalar>(gamma_) * (1 - b.ends.array()) * next_q.array())
+          .matrix();
+  critic_.zero_grad();
+  const nn::Matrix q = critic_.forward(b.states, b.probabilities, nn::Mode::kTrain);
+  critic_.backward(nn::mse(q, y).grad);
+  if (std::getenv("SVCDBG") && updates_ % 500 == 0) {
+    const nn::Matrix v = critic_.vertex_values(b.states, nn::Mode::kEval);
+    nn::Matrix rsum = nn::Matrix::Zero(arch_.actions, 1), cnt = rsum, qsum = rsum;
+    for (int j = 0; j < batch_size_; ++j) {
+      Eigen::Index a; b.probabilities.col(j).maxCoeff(&a);
+      rsum(a) += b.rewards(0, j); cnt(a) += 1; qsum(a) += v(a, j);
+    }
+    std::fprintf(stderr, "upd %llu loss %.4f | Qmean %s | r|a %s | n %s\n", (unsigned long long)updates_,
+                 (double)(q - y).squaredNorm() / n,
+                 [&]{std::string o; for (int a=0;a<arch_.actions;++a) o += std::to_string(v.row(a).mean()).substr(0,6)+" "; return o;}().c_str(),
+                 [&]{std::string o; for (int a=0;a<arch_.actions;++a) o += std::to_string(rsum(a)/std::max<nn::Scalar>(1,cnt(a))).substr(0,6)+" "; return o;}().c_str(),
+                 [&]{std::string o; for (int a=0;a<arch_.actions;++a) o += std::to_string((int)cnt(a))+" "; return o;}().c_str());
+  }
+  critic_optimizer_.step(critic_.parameters());
+
+  // Actor: ascend Q(s, pi(s)) along the critic's gradient at its probability input.
+  actor_.zero_grad();
+  const nn::Matrix p = actor_.forward(b.states, nn::Mode::kTrain);
+  nn::Matrix grad_p;
+  if (vertices_) {
+    grad_p = critic_.vertex_values(b.states, nn::Mode::kEval) * (-1 / n);
+  } else {
+    critic_.forward(b.states, p, nn::Mode::kEval);
+    grad_p = critic_.backward(nn::Matrix::Constant(1, batch_size_, -1 / n));
+  }
+  if (ent_coef_ > 0) {
+    // d(-ent_coef * H)/dp = ent_coef * (log p + 1), H = -sum p log p.
+    grad_p.array() +=
+        static_cast<nn::Scalar>(ent_coef_) / n * (p.array().max(nn::Scalar(1e-8)).log() + 1);
+  }
+  actor_.backward(grad_p, false);
+  actor_optimizer_.step(actor_.parameters());
+  critic_.zero_grad();  // the actor's pass left gradients in the critic; they are not its own
+
+  nn::soft_update(target_actor_.parameters(), actor_.parameters(), tau_);
+  nn::soft_update(target_critic_.parameters(), critic_.parameters(), tau_);
+  ++updates_;
+}
+
+void SvcA2c::save(nn::CheckpointWriter& w) {
+  w.add("actor", actor_);
+  w.add("critic.state", critic_.state_branch());
+  w.add("critic.action", critic_.action_branch());
+  w.add("critic.head", critic_.head());
+}
+
+void SvcA2c::load(const nn::CheckpointReader& r) {
+  r.load("actor", actor_);
+  r.load("critic.state", critic_.state_branch());
+  r.load("critic.action", critic_.action_branch());
+  r.load("critic.head", critic_.head());
+  copy_weights(target_actor_.parameters(), actor_.parameters());
+  copy_weights(target_critic_.parameters(), critic_.parameters());
+}
+
+}  // namespace svc::agent

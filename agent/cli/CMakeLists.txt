@@ -1,0 +1,10 @@
+# svc-agent: train and evaluate any registered agent against one or several svc-servers.
+find_package(CLI11 REQUIRED)
+
+add_library(svc_agent_cli STATIC run.cc summary.cc)
+target_include_directories(svc_agent_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(svc_agent_cli PUBLIC svc_agents PRIVATE svc_warnings)
+
+add_executable(svc-agent main.cc)
+target_link_libraries(svc-agent PRIVATE svc_agent_cli CLI11::CLI11 svc_warnings)
+install(TARGETS svc-agent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,142 @@
+// svc-agent: train and evaluate the agents against svc-servers.
+//
+//   svc-agent train --algo a2c --connect tcp://127.0.0.1:5555 --steps 200000 --envs 16
+//       --seed 1 --save a2c.ckpt --log a2c.csv --height 12 --width 12 --max-steps 200
+//   svc-agent eval --algo a2c --load a2c.ckpt --episodes 100 --seed 1000 --csv eval.csv
+#include <pthread.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <thread>
+
+#include "run.h"
+#include "svc/client/client.h"
+#include "svc/nn/checkpoint.h"
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+// SIGINT and SIGTERM are blocked in every thread and taken by this one, so a signal never
+// interrupts a socket call halfway: the training loop sees the flag between two steps, saves
+// and exits. A second signal exits at once.
+void start_signal_thread() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    for (int count = 0;; ++count) {
+      int sig = 0;
+      if (sigwait(&set, &sig) != 0) continue;
+      if (count > 0) std::_Exit(128 + sig);
+      std::cerr << "\nsignal " << sig << ": stopping after this step (again to quit now)\n";
+      g_interrupted = true;
+    }
+  }).detach();
+}
+
+// The environment flags of one subcommand, applied to its configuration once parsed.
+struct EnvFlags {
+  std::string height, width, generator, max_steps, collision;
+  std::vector<std::string> sets, params;
+};
+
+void add_common(CLI::App& cmd, svc::agent::RunOptions& o, EnvFlags& f) {
+  cmd.add_option(
+         "--algo", o.algo,
+         "agent: " +
+             [] {
+               std::string s;
+               for (const auto& n : svc::agent::default_registry().names())
+                 s += (s.empty() ? "" : ", ") + n;
+               return s;
+             }())
+      ->capture_default_str();
+  cmd.add_option("--connect", o.connect,
+                 "server endpoint; repeat to spread the copies over several servers")
+      ->capture_default_str();
+  cmd.add_option("--envs", o.envs, "environment copies in the vector handle")
+      ->capture_default_str();
+  cmd.add_option("--seed", o.seed, "seed of the environments (copy i: seed + i) and the agent")
+      ->capture_default_str();
+  cmd.add_option("--set", f.sets, "environment configuration field, name=value (svc.proto names)");
+  cmd.add_option("--param", f.params, "agent hyper-parameter, name=value (see README)");
+  auto* cfg = cmd.add_option_group("environment");
+  cfg->add_option("--height", f.height, "grid height in cells");
+  cfg->add_option("--width", f.width, "grid width in cells");
+  cfg->add_option("--generator", f.generator, "paper, rooms or file");
+  cfg->add_option("--max-steps", f.max_steps, "steps after which an episode is truncated");
+  cfg->add_option("--collision", f.collision, "terminate or bump");
+  cmd.callback([&o, &f] {
+    const std::pair<const char*, std::string*> named[] = {{"height", &f.height},
+                                                          {"width", &f.width},
+                                                          {"generator", &f.generator},
+                                                          {"max_steps", &f.max_steps},
+                                                          {"collision", &f.collision}};
+    for (const auto& [name, value] : named)
+      if (!value->empty()) svc::set_config_field(o.config, name, *value);
+    for (const auto& p : f.params) o.parameters.set(p);
+    for (const auto& s : f.sets) {
+      const auto eq = s.find('=');
+      if (eq == std::string::npos) throw CLI::ValidationError("--set", "expected name=value: " + s);
+      svc::set_config_field(o.config, s.substr(0, eq), s.substr(eq + 1));
+    }
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  start_signal_thread();
+  CLI::App app{"svc-agent: train and evaluate smart-vacuum-cleaner agents against svc-server"};
+  app.require_subcommand(1);
+
+  svc::agent::RunOptions train, eval;
+  EnvFlags train_flags, eval_flags;
+
+  auto* t = app.add_subcommand("train", "train an agent, saving a checkpoint");
+  add_common(*t, train, train_flags);
+  t->add_option("--steps", train.steps, "environment steps, all copies together")
+      ->capture_default_str();
+  t->add_option("--save", train.save, "checkpoint to write at the end (and on SIGINT)");
+  t->add_option("--load", train.load, "checkpoint to continue from");
+  t->add_option("--log", train.log, "CSV of the progress lines");
+  t->add_option("--progress-every", train.report_every_s, "seconds between progress lines")
+      ->capture_default_str();
+
+  auto* e = app.add_subcommand("eval", "evaluate an agent on episodes of seeds seed, seed+1, ...");
+  add_common(*e, eval, eval_flags);
+  e->add_option("--load", eval.load, "checkpoint of a trained agent");
+  e->add_option("--episodes", eval.episodes, "episodes to run")->capture_default_str();
+  e->add_option("--csv", eval.csv, "CSV with one row per episode");
+
+  auto* l = app.add_subcommand("list", "list the agents");
+
+  try {
+    app.parse(argc, argv);
+    if (l->parsed()) {
+      for (const auto& n : svc::agent::default_registry().names())
+        std::cout << n << "  " << svc::agent::default_registry().description(n) << "\n";
+      return 0;
+    }
+    if (t->parsed()) {
+      svc::agent::run_train(train, std::cout, &g_interrupted);
+    } else {
+      svc::agent::run_eval(eval, std::cout);
+    }
+  } catch (const CLI::ParseError& err) {
+    return app.exit(err);
+  } catch (const svc::nn::CheckpointError& err) {
+    std::cerr << "svc-agent: checkpoint error: " << err.what() << "\n";
+    return 2;
+  } catch (const std::exception& err) {
+    std::cerr << "svc-agent: " << err.what() << "\n";
+    return 1;
+  }
+  return g_interrupted ? 130 : 0;
+}

@@ -1,0 +1,26 @@
+// Adam (Kingma & Ba 2015) with bias correction, as Keras and PyTorch implement it.
+#pragma once
+
+#include "svc/nn/optimizer.h"
+
+namespace svc::nn {
+
+struct AdamOptions {
+  double learning_rate = 1e-3;
+  double beta1 = 0.9;
+  double beta2 = 0.999;
+  double epsilon = 1e-8;
+};
+
+class Adam : public Optimizer {
+ public:
+  explicit Adam(AdamOptions options = {}) : options_(options) {}
+  void step(const std::vector<Parameter>& params) override;
+  void set_learning_rate(double lr) override { options_.learning_rate = lr; }
+
+ private:
+  AdamOptions options_;
+  std::vector<Matrix> m_, v_;
+};
+
+}  // namespace svc::nn

@@ -1,0 +1,34 @@
+// A layer of a feed-forward network: forward() on a batch (columns) keeps what backward()
+// needs; backward() adds the parameter gradients and returns the gradient of the input.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "svc/nn/scalar.h"
+
+namespace svc::nn {
+
+// Dropout is the only layer that behaves differently: active in training, identity in eval.
+enum class Mode { kTrain, kEval };
+
+// A learned tensor and its gradient, both owned by the layer.
+struct Parameter {
+  std::string name;
+  Matrix* value;
+  Matrix* grad;
+};
+
+class Layer {
+ public:
+  virtual ~Layer() = default;
+  virtual Matrix forward(const Matrix& x, Mode mode) = 0;
+  // `need_input_grad` false lets the first layer skip the largest product of a backward pass.
+  virtual Matrix backward(const Matrix& grad_out, bool need_input_grad = true) = 0;
+  virtual std::vector<Parameter> parameters() { return {}; }
+  // Part of the architecture description a checkpoint must match, e.g. "dense(484,512)".
+  virtual std::string describe() const = 0;
+  virtual int output_size(int input_size) const { return input_size; }
+};
+
+}  // namespace svc::nn

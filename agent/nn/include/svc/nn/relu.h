@@ -1,0 +1,18 @@
+// max(0, x), element-wise.
+#pragma once
+
+#include "svc/nn/layer.h"
+
+namespace svc::nn {
+
+class ReLU : public Layer {
+ public:
+  Matrix forward(const Matrix& x, Mode mode) override;
+  Matrix backward(const Matrix& grad_out, bool need_input_grad = true) override;
+  std::string describe() const override { return "relu"; }
+
+ private:
+  Matrix input_;
+};
+
+}  // namespace svc::nn

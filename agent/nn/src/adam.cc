@@ -1,0 +1,31 @@
+#include "svc/nn/adam.h"
+
+#include <cmath>
+
+namespace svc::nn {
+
+void Adam::step(const std::vector<Parameter>& params) {
+  if (m_.empty()) {
+    for (const auto& p : params) {
+      m_.push_back(Matrix::Zero(p.value->rows(), p.value->cols()));
+      v_.push_back(Matrix::Zero(p.value->rows(), p.value->cols()));
+    }
+  }
+  ++steps_;
+  const double t = static_cast<double>(steps_);
+  const auto b1 = static_cast<Scalar>(options_.beta1), b2 = static_cast<Scalar>(options_.beta2);
+  // Bias correction folded into the step size, as in the paper's Algorithm 1 (last lines).
+  const auto lr =
+      static_cast<Scalar>(options_.learning_rate * std::sqrt(1.0 - std::pow(options_.beta2, t)) /
+                          (1.0 - std::pow(options_.beta1, t)));
+  const auto eps =
+      static_cast<Scalar>(options_.epsilon * std::sqrt(1.0 - std::pow(options_.beta2, t)));
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const Matrix& g = *params[i].grad;
+    m_[i] = b1 * m_[i] + (Scalar(1) - b1) * g;
+    v_[i] = b2 * v_[i] + (Scalar(1) - b2) * g.cwiseProduct(g);
+    params[i].value->array() -= lr * m_[i].array() / (v_[i].array().sqrt() + eps);
+  }
+}
+
+}  // namespace svc::nn

@@ -1,0 +1,36 @@
+#include "svc/nn/gradient.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace svc::nn {
+
+double clip_grad_norm(const std::vector<Parameter>& params, double max_norm) {
+  double sq = 0.0;
+  for (const auto& p : params) sq += static_cast<double>(p.grad->squaredNorm());
+  const double norm = std::sqrt(sq);
+  if (norm > max_norm && norm > 0.0) {
+    const auto scale = static_cast<Scalar>(max_norm / norm);
+    for (const auto& p : params) *p.grad *= scale;
+  }
+  return norm;
+}
+
+void zero_grad(const std::vector<Parameter>& params) {
+  for (const auto& p : params) p.grad->setZero();
+}
+
+void soft_update(const std::vector<Parameter>& target, const std::vector<Parameter>& source,
+                 double tau) {
+  if (target.size() != source.size())
+    throw std::invalid_argument("soft_update: networks differ in parameter count");
+  const auto t = static_cast<Scalar>(tau);
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    if (target[i].value->rows() != source[i].value->rows() ||
+        target[i].value->cols() != source[i].value->cols())
+      throw std::invalid_argument("soft_update: parameter " + source[i].name + " differs in shape");
+    *target[i].value = t * *source[i].value + (Scalar(1) - t) * *target[i].value;
+  }
+}
+
+}  // namespace svc::nn

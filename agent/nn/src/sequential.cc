@@ -1,0 +1,58 @@
+#include "svc/nn/sequential.h"
+
+#include "svc/nn/dropout.h"
+#include "svc/nn/gradient.h"
+
+namespace svc::nn {
+
+Matrix Sequential::forward(const Matrix& x, Mode mode) {
+  Matrix h = x;
+  for (auto& layer : layers_) h = layer->forward(h, mode);
+  return h;
+}
+
+Matrix Sequential::backward(const Matrix& grad_out, bool need_input_grad) {
+  Matrix g = grad_out;
+  for (std::size_t i = layers_.size(); i-- > 0;) {
+    // Below the first layer with parameters nothing needs a gradient unless the caller does.
+    bool needed = need_input_grad;
+    for (std::size_t k = 0; k < i && !needed; ++k) needed = !layers_[k]->parameters().empty();
+    g = layers_[i]->backward(g, needed);
+    if (!needed) break;
+  }
+  return g;
+}
+
+std::vector<Parameter> Sequential::parameters() {
+  std::vector<Parameter> all;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    for (auto p : layers_[i]->parameters()) {
+      p.name = std::to_string(i) + "." + p.name;
+      all.push_back(p);
+    }
+  }
+  return all;
+}
+
+void Sequential::zero_grad() {
+  nn::zero_grad(parameters());
+}
+
+void Sequential::reseed_dropout(std::uint64_t seed) {
+  for (std::size_t i = 0; i < layers_.size(); ++i)
+    if (auto* d = dynamic_cast<Dropout*>(layers_[i].get())) d->reseed(seed + i);
+}
+
+std::string Sequential::describe() const {
+  std::string s = "in=" + std::to_string(input_size_);
+  for (const auto& layer : layers_) s += " | " + layer->describe();
+  return s;
+}
+
+int Sequential::output_size() const {
+  int n = input_size_;
+  for (const auto& layer : layers_) n = layer->output_size(n);
+  return n;
+}
+
+}  // namespace svc::nn

@@ -1,0 +1,72 @@
+// The animated-GIF encoder behind EpisodeRecorder's .gif format (GIF89a, the 1990 spec).
+// Internal to svc_record; its tests reach it through the recorder.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <fstream>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace svc::record::detail {
+
+// The global palette: SPEC.md's six render colours first, then a grey for anything else
+// (foreign pixels land on the nearest of the seven), then the transparent index. 8 = the
+// smallest GIF table that holds these, and 3-bit indices keep the LZW codes short.
+inline constexpr int kPaletteBits = 3;
+// Index 7 is never a pixel's colour: in frames after the first it marks "as before", so the
+// unchanged parts of the changed rectangle become long runs of one index, which LZW packs well.
+inline constexpr std::uint8_t kTransparentIndex = 7;
+inline constexpr int kOpaqueColours = 7;
+inline constexpr std::array<std::array<std::uint8_t, 3>, 8> kPalette = {{
+    {0, 0, 0},        // black: walls
+    {0, 0, 255},      // blue
+    {0, 255, 0},      // green
+    {255, 255, 255},  // white
+    {255, 255, 0},    // yellow
+    {255, 0, 0},      // red: the robot
+    {128, 128, 128},  // grey
+    {0, 0, 0},        // transparent (kTransparentIndex); its colour is never shown
+}};
+
+// The opaque palette index nearest to (r, g, b) in RGB distance; ties go to the lower index.
+std::uint8_t nearest_palette_index(std::uint8_t r, std::uint8_t g, std::uint8_t b);
+
+// The LZW code stream of `indices` (each < 2^min_code_size) as GIF stores it: clear code
+// first, codes packed LSB first, the code width growing from min_code_size+1 to 12 bits, a
+// clear code and table reset whenever the 4096-entry table is full, the end code last.
+// Not yet split into sub-blocks.
+std::vector<std::uint8_t> lzw_encode(std::span<const std::uint8_t> indices, int min_code_size);
+
+class GifWriter {
+ public:
+  // Opens the file (throws std::runtime_error naming it if it cannot).
+  explicit GifWriter(std::string path);
+
+  // The first call writes the header (logical screen width x height, palette, loop forever);
+  // every call appends one frame of opaque palette indices, width*height of them, row-major,
+  // shown for delay_cs hundredths of a second. Only the rectangle that differs from the
+  // previous frame is stored, its unchanged pixels transparent over the previous frame, which
+  // stays underneath (disposal "do not dispose").
+  void add_frame(int width, int height, std::span<const std::uint8_t> indices, int delay_cs);
+
+  // Writes the trailer and closes; throws std::runtime_error naming the file on a write error.
+  void finish();
+
+  // Closes without a trailer and deletes the file (nothing useful to keep).
+  void discard();
+
+ private:
+  void write_header();
+  void check(const char* what);
+
+  std::string path_;
+  std::ofstream out_;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::uint8_t> previous_;
+  std::vector<std::uint8_t> scratch_;
+};
+
+}  // namespace svc::record::detail

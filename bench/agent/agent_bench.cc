@@ -1,0 +1,62 @@
+// agent_bench: environment steps/s and gradient updates/s while training each algorithm,
+// with 1 and 16 copies, against a svc-server it starts on a free loopback port.
+// Prints one line per run, then one JSON object (the 16-copy figures as the headline).
+//
+//   agent_bench [--seconds S] [--server PATH]
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "run.h"
+#include "server_process.h"
+
+int main(int argc, char** argv) {
+  double seconds = 5.0;
+  std::string server = SVC_SERVER_BINARY;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--server")) server = argv[i + 1];
+  }
+  svc::testing::ServerProcess process(server, {"--log-level", "warn"});
+  std::map<std::string, double> json;
+  for (const std::string algo : {"random", "a2c", "reinforce", "svc-a2c"}) {
+    for (int envs : {1, 16}) {
+      svc::agent::RunOptions o;
+      o.algo = algo;
+      o.connect = {process.endpoint()};
+      o.envs = envs;
+      o.config.set_height(12);
+      o.config.set_width(12);
+      o.config.set_max_steps(200);
+      o.config.set_collision(svc::v1::COLLISION_BUMP);
+      o.report_every_s = 1e9;
+      // A first short run measures the rate; the real one lasts about `seconds`.
+      o.steps = 2000;
+      std::ostringstream sink;
+      const double rate = std::max(100.0, svc::agent::run_train(o, sink).steps_per_s);
+      o.steps = static_cast<std::uint64_t>(rate * seconds);
+      const auto p = svc::agent::run_train(o, sink);
+      std::printf("%-10s envs %2d: %10.0f env steps/s  %8.1f updates/s  (%llu steps in %.1f s)\n",
+                  algo.c_str(), envs, p.steps_per_s, p.updates_per_s,
+                  static_cast<unsigned long long>(p.steps), p.seconds);
+      std::fflush(stdout);
+      std::string key = algo;
+      for (auto& c : key)
+        if (c == '-') c = '_';
+      json[key + "_train_steps_per_s_envs" + std::to_string(envs)] = p.steps_per_s;
+      json[key + "_updates_per_s_envs" + std::to_string(envs)] = p.updates_per_s;
+      if (envs == 16) json[key + "_train_steps_per_s"] = p.steps_per_s;
+    }
+  }
+  std::string out = "{";
+  for (const auto& [k, v] : json) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s\"%s\": %.1f", out.size() > 1 ? ", " : "", k.c_str(), v);
+    out += buf;
+  }
+  std::printf("%s}\n", out.c_str());
+  return 0;
+}

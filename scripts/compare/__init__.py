@@ -1,0 +1,1 @@
+"""Helpers of scripts/compare_agents: statistics, the report, the figure and the runs."""

@@ -1,0 +1,95 @@
+"""The paper's Figure 7, redrawn: per-agent bars of every summary metric with their 95 %
+intervals, and below them the learning curves of the trained agents."""
+
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only: the script runs on machines without a display
+import matplotlib.pyplot as plt  # noqa: E402
+
+from .report import SUMMARY_METRICS  # noqa: E402
+
+# One colour per agent, the same in every panel; learning agents in the paper's order.
+AGENT_COLOURS = {
+    "random": "#9e9e9e", "greedy": "#333333", "reinforce": "#1f77b4", "svc-a2c": "#d62728",
+    "a2c": "#2ca02c",
+}
+_TITLES = {
+    "return": "return", "dirt_cleaned": "dirt cleaned (share)", "efficiency":
+    "efficiency (cleaned / step)", "wasted_moves": "wasted moves", "heavy_entries":
+    "heavy-dirt entries", "collisions": "collisions", "coverage": "coverage", "steps": "steps",
+}
+
+
+def _colour(agent, i):
+    return AGENT_COLOURS.get(agent, f"C{i % 10}")
+
+
+def _smooth(values, window):
+    """Trailing mean over `window` points, ignoring NaNs, so noisy logs read as curves."""
+    out = []
+    for i in range(len(values)):
+        xs = [v for v in values[max(0, i - window + 1):i + 1] if not math.isnan(v)]
+        out.append(sum(xs) / len(xs) if xs else float("nan"))
+    return out
+
+
+def _curve_column(curves, *keys):
+    for key in keys:
+        for c in curves:
+            if c.lower() == key:
+                return c
+    for key in keys:
+        for c in curves:
+            if key in c.lower():
+                return c
+    return None
+
+
+def plot_figure7(summary, training_logs, path, title=""):
+    """summary: {agent: {metric: (mean, half, n)}}; training_logs: {agent: (steps, curves)}
+    as read_training_log returns (None entries are left out)."""
+    agents = list(summary)
+    fig = plt.figure(figsize=(16, 11), constrained_layout=True)
+    grid = fig.add_gridspec(3, 4)
+    for k, metric in enumerate(SUMMARY_METRICS):
+        ax = fig.add_subplot(grid[k // 4, k % 4])
+        means = [summary[a][metric][0] for a in agents]
+        halves = [0.0 if math.isnan(summary[a][metric][1]) else summary[a][metric][1]
+                  for a in agents]
+        ax.bar(range(len(agents)), [0.0 if math.isnan(m) else m for m in means],
+               yerr=halves, capsize=4, color=[_colour(a, i) for i, a in enumerate(agents)])
+        ax.set_xticks(range(len(agents)), agents, rotation=20)
+        ax.set_title(_TITLES.get(metric, metric))
+        ax.axhline(0, color="black", linewidth=0.6)
+        if all(math.isnan(m) or m >= 0 for m in means):
+            ax.set_ylim(bottom=0)  # counts and shares: no empty negative half
+        ax.grid(axis="y", alpha=0.3)
+
+    logs = {a: log for a, log in training_logs.items() if log}
+    panels = [("return", ("mean_return", "episode_return", "return")),
+              ("dirt cleaned (share)", ("dirt_cleaned", "mean_dirt_cleaned"))]
+    for j, (label, keys) in enumerate(panels):
+        ax = fig.add_subplot(grid[2, 2 * j:2 * j + 2])
+        drawn = 0
+        for i, (agent, (steps, curves)) in enumerate(logs.items()):
+            col = _curve_column(curves, *keys)
+            if col is None:
+                continue
+            window = max(1, len(steps) // 50)
+            ax.plot(steps, _smooth(curves[col], window), label=agent,
+                    color=_colour(agent, i + 2))
+            drawn += 1
+        ax.set_title(f"learning curve: {label}")
+        ax.set_xlabel("training steps")
+        ax.grid(alpha=0.3)
+        if drawn:
+            ax.legend()
+        else:
+            ax.text(0.5, 0.5, "no training log", ha="center", va="center",
+                    transform=ax.transAxes)
+    if title:
+        fig.suptitle(title)
+    fig.savefig(path, dpi=80)
+    plt.close(fig)

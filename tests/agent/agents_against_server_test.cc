@@ -1,0 +1,157 @@
+// Every registered agent trains briefly and evaluates a few episodes against a real server;
+// checkpoints round-trip through svc-agent's code and a mismatched one is refused.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "server_fixture.h"
+#include "summary.h"
+#include "svc/nn/checkpoint.h"
+
+using namespace svc::agent;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (fs::temp_directory_path() / ("svc_agent_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+}  // namespace
+
+TEST_CASE("Every agent trains and evaluates against a real server") {
+  test::LocalServer server;
+  for (const auto& algo : default_registry().names()) {
+    DYNAMIC_SECTION(algo) {
+      RunOptions o = server.options(algo);
+      o.envs = 4;
+      o.steps = 600;
+      o.seed = 3;
+      o.save = temp_path(algo + ".ckpt");
+      o.log = temp_path(algo + ".csv");
+      if (algo == "svc-a2c") o.parameters.set("warmup=64");
+      std::ostringstream out;
+      const Progress p = run_train(o, out);
+      REQUIRE(p.steps >= 600);
+      REQUIRE(fs::exists(o.save));
+      std::ifstream log(o.log);
+      std::string header;
+      std::getline(log, header);
+      REQUIRE(header.find("steps_per_s") != std::string::npos);
+
+      RunOptions e = server.options(algo);
+      e.load = o.save;
+      e.episodes = 5;
+      e.envs = 2;
+      e.seed = 500;
+      e.csv = temp_path(algo + "_eval.csv");
+      std::ostringstream eout;
+      const auto results = run_eval(e, eout);
+      REQUIRE(results.size() == 5);
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        REQUIRE(results[i].seed == 500 + i);
+        REQUIRE(results[i].info.steps >= 1);
+        REQUIRE(results[i].info.steps <= 200);
+      }
+      REQUIRE(eout.str().find("dirt_cleaned") != std::string::npos);
+      std::ifstream csv(e.csv);
+      std::string line;
+      std::getline(csv, line);
+      REQUIRE(line ==
+              "agent,seed,cleaned,dirt_left,initial_dirt,steps,dirt_cleaned,efficiency,"
+              "wasted_moves,heavy_entries,collisions,coverage,return");
+      int rows = 0;
+      while (std::getline(csv, line)) ++rows;
+      REQUIRE(rows == 5);
+      fs::remove(o.save);
+      fs::remove(o.log);
+      fs::remove(e.csv);
+    }
+  }
+}
+
+TEST_CASE("Evaluation is reproducible: same seed, same episodes") {
+  test::LocalServer server;
+  RunOptions e = server.options("random");
+  e.episodes = 6;
+  e.envs = 3;
+  e.seed = 77;
+  std::ostringstream out;
+  const auto a = run_eval(e, out);
+  const auto b = run_eval(e, out);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    REQUIRE(a[i].info.initial_dirt == b[i].info.initial_dirt);
+    REQUIRE(a[i].info.cleaned == b[i].info.cleaned);
+  }
+}
+
+TEST_CASE("eval refuses a checkpoint of another algorithm or a corrupt one") {
+  test::LocalServer server;
+  RunOptions o = server.options("a2c");
+  o.envs = 2;
+  o.steps = 20;
+  o.save = temp_path("mismatch.ckpt");
+  std::ostringstream out;
+  run_train(o, out);
+
+  RunOptions e = server.options("reinforce");
+  e.load = o.save;
+  e.episodes = 1;
+  REQUIRE_THROWS_WITH(run_eval(e, out), Catch::Contains("algorithm 'a2c', not 'reinforce'"));
+
+  RunOptions bigger = server.options("a2c");
+  bigger.load = o.save;
+  bigger.episodes = 1;
+  bigger.parameters.set("hidden1=32");
+  REQUIRE_THROWS_AS(run_eval(bigger, out), svc::nn::CheckpointError);
+
+  {
+    std::fstream f(o.save, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    f.put('\x7f');
+  }
+  RunOptions corrupt = server.options("a2c");
+  corrupt.load = o.save;
+  corrupt.episodes = 1;
+  REQUIRE_THROWS_WITH(run_eval(corrupt, out), Catch::Contains("checksum"));
+  fs::remove(o.save);
+}
+
+TEST_CASE("svc-agent saves a checkpoint when interrupted by SIGINT") {
+  test::LocalServer server;
+  const std::string ckpt = temp_path("sigint.ckpt");
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::execl(SVC_AGENT_BINARY, SVC_AGENT_BINARY, "train", "--algo", "a2c", "--connect",
+            server.process.endpoint().c_str(), "--height", "12", "--width", "12", "--steps",
+            "100000000", "--envs", "2", "--save", ckpt.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  if (::waitpid(pid, &status, WNOHANG) == 0) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    FAIL("svc-agent did not stop within 20 s of SIGINT");
+  }
+  REQUIRE(WIFEXITED(status));
+  REQUIRE(WEXITSTATUS(status) == 130);
+  REQUIRE_NOTHROW(svc::nn::CheckpointReader(ckpt));
+  REQUIRE(svc::nn::CheckpointReader(ckpt).get("algorithm") == "a2c");
+  fs::remove(ckpt);
+}

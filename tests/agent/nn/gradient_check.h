@@ -1,0 +1,46 @@
+// Central finite differences against an analytic gradient, element by element.
+#pragma once
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "svc/nn/rng.h"
+#include "svc/nn/scalar.h"
+
+namespace svc::nn::test {
+
+inline Matrix random_matrix(Eigen::Index rows, Eigen::Index cols, Rng& rng, double scale = 1.0) {
+  Matrix m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i)
+    m.data()[i] = static_cast<Scalar>((2.0 * rng.uniform() - 1.0) * scale);
+  return m;
+}
+
+// Checks d loss / d x == analytic, perturbing up to `max_checks` elements of x (all of them
+// when x is small, a deterministic stride through it otherwise).
+inline void check_gradient(const std::string& what, Matrix& x, const Matrix& analytic,
+                           const std::function<double()>& loss, int max_checks = 200,
+                           double h = 1e-6, double tolerance = 1e-5) {
+  REQUIRE(analytic.rows() == x.rows());
+  REQUIRE(analytic.cols() == x.cols());
+  const Eigen::Index n = x.size();
+  const Eigen::Index stride = std::max<Eigen::Index>(1, n / max_checks);
+  for (Eigen::Index i = 0; i < n; i += stride) {
+    const Scalar saved = x.data()[i];
+    x.data()[i] = saved + h;
+    const double up = loss();
+    x.data()[i] = saved - h;
+    const double down = loss();
+    x.data()[i] = saved;
+    const double numeric = (up - down) / (2 * h);
+    const double exact = analytic.data()[i];
+    const double err =
+        std::abs(numeric - exact) / std::max(1.0, std::abs(numeric) + std::abs(exact));
+    INFO(what << " element " << i << ": numeric " << numeric << " analytic " << exact);
+    REQUIRE(err < tolerance);
+  }
+}
+
+}  // namespace svc::nn::test

@@ -1,0 +1,17 @@
+# scripts/compare_agents. Run by Debian's /usr/bin/python3, which has python3-matplotlib and
+# python3-pil (the first python3 on PATH may be another build without them).
+set(SVC_SYSTEM_PYTHON /usr/bin/python3)
+
+# Its statistics, tables and figure, and the whole script on stand-in programs: no build needed.
+add_test(NAME compare_agents.stand_ins
+  COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_agents.py)
+set_tests_properties(compare_agents.stand_ins PROPERTIES TIMEOUT 300)
+
+# End to end on the real programs, on a tiny budget and map.
+if(TARGET svc-server AND TARGET svc-agent)
+  add_test(NAME compare_agents.end_to_end
+    COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_end_to_end.py
+            ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/compare_results)
+  # The Python client (for the fallback film) lives in <build>/python once built.
+  set_tests_properties(compare_agents.end_to_end PROPERTIES TIMEOUT 900)
+endif()
