@@ -26,6 +26,11 @@ target_compile_options(svc_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(SVC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12's flow analysis is confused by ASan's instrumentation (false -Wmaybe-uninitialized
+  # in libstdc++'s <regex> and <functional>); the plain build keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(svc_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 include(GNUInstallDirs)
