@@ -33,6 +33,10 @@ if(SVC_SANITIZE)
   endif()
 endif()
 
+if(SVC_BUILD_SERVER AND NOT SVC_BUILD_CLIENT)
+  message(FATAL_ERROR "SVC_BUILD_SERVER needs SVC_BUILD_CLIENT: svc-server reads CurveZMQ key files with the client library")
+endif()
+
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 

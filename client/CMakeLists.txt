@@ -7,6 +7,7 @@ add_library(svc_client STATIC
   src/batch_decode.cc
   src/config_field.cc
   src/vector_env.cc
+  src/curve_keys.cc
 )
 add_library(svc::client ALIAS svc_client)
 target_include_directories(svc_client PUBLIC

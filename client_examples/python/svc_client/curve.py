@@ -29,10 +29,16 @@ def is_curve_key(text: str) -> bool:
         return False
 
 
+def _is_comment(line: str) -> bool:
+    # Z85 has '#' in its alphabet, so a key may start with one: a comment is a '#' line
+    # that is not a key.
+    return line.startswith("#") and not is_curve_key(line)
+
+
 def _lines(path: str) -> list[Tuple[int, str]]:
     with open(os.fspath(path), encoding="ascii") as f:
         return [(n, line.strip()) for n, line in enumerate(f, 1)
-                if line.strip() and not line.lstrip().startswith("#")]
+                if line.strip() and not _is_comment(line.strip())]
 
 
 def read_public_key(path: str) -> str:

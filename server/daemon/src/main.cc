@@ -9,11 +9,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 #include <zmq.hpp>
 
+#include "svc/client/curve_keys.h"
+#include "svc/daemon/curve_auth.h"
 #include "svc/daemon/server_core.h"
 
 namespace {
@@ -116,7 +119,34 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   app.add_option("--endpoint-file", endpoint_file,
                  "write the bound endpoint to this file once serving (for tools and tests)");
+  std::string curve_key_file, curve_authorized_file;
+  auto* curve_key_option =
+      app.add_option("--curve-secret-key", curve_key_file,
+                     "CurveZMQ: this server's key pair file (from `svc-server keygen`); only "
+                     "clients listed in --curve-authorized-keys get in");
+  auto* curve_authorized_option =
+      app.add_option("--curve-authorized-keys", curve_authorized_file,
+                     "CurveZMQ: file of the client public keys let in, one Z85 key a line");
+  curve_key_option->needs(curve_authorized_option);
+  curve_authorized_option->needs(curve_key_option);
+  std::string keygen_prefix = "svc";
+  auto* keygen = app.add_subcommand(
+      "keygen", "write a CurveZMQ key pair to PREFIX.key (owner-only) and PREFIX.pub, and exit");
+  keygen->add_option("--out", keygen_prefix, "file name prefix")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+
+  if (*keygen) {
+    try {
+      const svc::CurveKeyPair pair = svc::generate_curve_key_pair();
+      svc::write_curve_key_files(keygen_prefix, pair);
+      std::printf("wrote %s.key (keep it secret) and %s.pub: public key %s\n",
+                  keygen_prefix.c_str(), keygen_prefix.c_str(), pair.public_key.c_str());
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "svc-server keygen: %s\n", e.what());
+      return 1;
+    }
+  }
 
   auto log = spdlog::stderr_color_mt("svc-server");
   log->set_level(spdlog::level::from_str(log_level));
@@ -136,7 +166,19 @@ int main(int argc, char** argv) {
 
   try {
     zmq::context_t context(1);
+    // Before the socket: the ZAP handler must be there for its first handshake, and it must
+    // outlive the socket.
+    std::unique_ptr<svc::daemon::CurveAuth> curve;
+    std::string curve_secret;
+    if (!curve_key_file.empty()) {
+      curve_secret = svc::read_curve_key_pair(curve_key_file).secret_key;
+      auto authorized = svc::read_curve_authorized_keys(curve_authorized_file);
+      log->info("curve: {} authorized client keys from {}", authorized.size(),
+                curve_authorized_file);
+      curve = std::make_unique<svc::daemon::CurveAuth>(context, std::move(authorized), log);
+    }
     zmq::socket_t router(context, zmq::socket_type::router);
+    if (curve) curve->secure(router, curve_secret);
     // A client that reconnects with its routing id (Lazy Pirate) takes over its old identity,
     // and with it its handles.
     router.set(zmq::sockopt::router_handover, 1);
