@@ -76,11 +76,8 @@ TEST_CASE("reinforce cleans clearly more than the random walk", "[learning]") {
   check_learns("reinforce", 400000, 16);
 }
 
-// Known failure, kept visible: the paper's agent, reconstructed faithfully, does not beat the
-// random walk at this budget. Its critic sees the action probabilities but never the action
-// taken, so it can tell actions apart only through how the probabilities vary, and the
-// actor drifts onto one direction into walls (the bias the paper itself reports). With an
-// entropy bonus it stays near the random walk's share. [!mayfail] reports without failing CI.
-TEST_CASE("svc-a2c cleans clearly more than the random walk", "[learning][!mayfail]") {
-  check_learns("svc-a2c", 60000, 8, {"ent_coef=0.3"});
+// The paper's agent with the departures svc_a2c.h documents (the executed action in the
+// memory, exploration); dropout 0 and a faster actor to learn within the CI budget.
+TEST_CASE("svc-a2c cleans clearly more than the random walk", "[learning]") {
+  check_learns("svc-a2c", 60000, 4, {"dropout=0", "actor_lr=3e-4"});
 }

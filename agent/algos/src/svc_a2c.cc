@@ -1,9 +1,7 @@
 #include "svc/agent/svc_a2c.h"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <string>
 
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
@@ -43,14 +41,14 @@ SvcA2c::SvcA2c(AgentOptions& o)
     : arch_(architecture(o)),
       gamma_(o.parameters.number("gamma", 0.95)),
       tau_(o.parameters.number("tau", 0.01)),
-      ent_coef_(o.parameters.number("ent_coef", 0.0)),
+      ent_coef_(o.parameters.number("ent_coef", 0.03)),
       reward_scale_(o.parameters.number("reward_scale", 0.1)),
       batch_size_(o.parameters.integer("batch", 32)),
-      warmup_(o.parameters.integer("warmup", 256)),
+      warmup_(o.parameters.integer("warmup", 2000)),
       train_every_(o.parameters.integer("train_every", 1)),
       replay_action_(replay_action(o)),
       vertices_(o.parameters.integer("critic_vertices", 1) != 0),
-      explore_eps_(o.parameters.number("explore_eps", 0.0)),
+      explore_eps_(o.parameters.number("explore_eps", 0.1)),
       input_centre_(o.parameters.number("input_centre", 0.5)),
       rng_(o.seed),
       actor_(make_svc_a2c_actor(arch_, rng_, o.seed + 1)),
@@ -119,31 +117,18 @@ void SvcA2c::train_batch() {
   // Critic: y = r + gamma * Q_target(s', pi_target(s')), y = r at the end.
   const nn::Matrix next_p = target_actor_.forward(b.next_states, nn::Mode::kEval);
   const nn::Matrix next_q =
-      vertices_ ? (next_p.array() * target_critic_.vertex_values(b.next_states, nn::Mode::kEval)
-                                        .array())
-                      .colwise()
-                      .sum()
-                      .matrix()
-                : target_critic_.forward(b.next_states, next_p, nn::Mode::kEval);
+      vertices_
+          ? (next_p.array() * target_critic_.vertex_values(b.next_states, nn::Mode::kEval).array())
+                .colwise()
+                .sum()
+                .matrix()
+          : target_critic_.forward(b.next_states, next_p, nn::Mode::kEval);
   const nn::Matrix y =
       (b.rewards.array() + static_cast<nn::Scalar>(gamma_) * (1 - b.ends.array()) * next_q.array())
           .matrix();
   critic_.zero_grad();
   const nn::Matrix q = critic_.forward(b.states, b.probabilities, nn::Mode::kTrain);
   critic_.backward(nn::mse(q, y).grad);
-  if (std::getenv("SVCDBG") && updates_ % 500 == 0) {
-    const nn::Matrix v = critic_.vertex_values(b.states, nn::Mode::kEval);
-    nn::Matrix rsum = nn::Matrix::Zero(arch_.actions, 1), cnt = rsum, qsum = rsum;
-    for (int j = 0; j < batch_size_; ++j) {
-      Eigen::Index a; b.probabilities.col(j).maxCoeff(&a);
-      rsum(a) += b.rewards(0, j); cnt(a) += 1; qsum(a) += v(a, j);
-    }
-    std::fprintf(stderr, "upd %llu loss %.4f | Qmean %s | r|a %s | n %s\n", (unsigned long long)updates_,
-                 (double)(q - y).squaredNorm() / n,
-                 [&]{std::string o; for (int a=0;a<arch_.actions;++a) o += std::to_string(v.row(a).mean()).substr(0,6)+" "; return o;}().c_str(),
-                 [&]{std::string o; for (int a=0;a<arch_.actions;++a) o += std::to_string(rsum(a)/std::max<nn::Scalar>(1,cnt(a))).substr(0,6)+" "; return o;}().c_str(),
-                 [&]{std::string o; for (int a=0;a<arch_.actions;++a) o += std::to_string((int)cnt(a))+" "; return o;}().c_str());
-  }
   critic_optimizer_.step(critic_.parameters());
 
   // Actor: ascend Q(s, pi(s)) along the critic's gradient at its probability input.

@@ -53,8 +53,7 @@ nn::Matrix SvcA2cCritic::vertex_values(const nn::Matrix& states, nn::Mode mode) 
   const nn::Matrix s = state_branch_.forward(states, mode);
   const nn::Matrix e = action_branch_.forward(nn::Matrix::Identity(actions, actions), mode);
   nn::Matrix merged(s.rows(), actions * n);
-  for (Eigen::Index a = 0; a < actions; ++a)
-    merged.middleCols(a * n, n) = s.colwise() + e.col(a);
+  for (Eigen::Index a = 0; a < actions; ++a) merged.middleCols(a * n, n) = s.colwise() + e.col(a);
   const nn::Matrix q = head_.forward(merged, mode);
   nn::Matrix values(actions, n);
   for (Eigen::Index a = 0; a < actions; ++a) values.row(a) = q.block(a, a * n, 1, n);

@@ -1,7 +1,8 @@
 // SVC-A2C, the paper's agent, reconstructed from its text (section IV-B).
 //
-// Networks: svc_a2c_networks.h. After every step each copy's tuple (state, action
-// probabilities, reward, next state, end) goes to the replay memory, and one batch from it
+// Networks: svc_a2c_networks.h. After every step each copy's tuple (state, action - the
+// sampled one, one-hot, or with replay_sampled 0 the probabilities - reward, next state,
+// end) goes to the replay memory, and one batch from it
 // trains both networks:
 //   critic: y = r + gamma * Q_target(s', pi_target(s'))  (y = r at the end), MSE on
 //           Q(s, p_stored);
@@ -10,13 +11,29 @@
 //           simplex, as in the Keras actor-critic tutorial the paper follows);
 //   targets: model target <- tau * model + (1 - tau) * model target (the paper's "model
 //           target ... has a learning rate much smaller").
-// The action is sampled from pi(s), so the policy's own randomness is the exploration.
+// The action is sampled from pi(s) (plus explore_eps, below, in training).
 // "end" is a terminal state only: a truncated episode's last tuple bootstraps as usual.
 //
-// Parameters: gamma 0.95, actor_lr 1e-4, critic_lr 1e-3 (Adam, as Keras' default optimiser),
-// tau 0.01, batch 32, memory 50000, warmup 256 tuples before training, train_every 1 (vector
-// steps per batch), dropout 0.4, ent_coef 0 (the paper has none; a small value keeps the
-// policy from collapsing onto one direction, the failure the paper reports), reward_scale 0.1.
+// Departures from the literal paper, each a parameter (its value for the paper in brackets):
+// - replay_sampled 1 [0]: the memory keeps the executed (sampled) action as a one-hot vertex
+//   of the simplex beside the state, as DDPG keeps the executed action; the critic learns
+//   Q(s, e_a), a value per action. With the probabilities alone [0] the critic can tell
+//   actions apart only through how the probabilities vary, and the actor collapses onto one
+//   direction (measured: dirt_cleaned 0.41 against the random walk's 0.46).
+// - critic_vertices 1 [0]: Q(s, p) for the target and the actor's gradient is the critic's
+//   linear extension off the vertices, sum_a p_a Q(s, e_a) (one state pass, five action
+//   inputs); dQ/dp is then the vector of action values. [0]: the network evaluated at p
+//   itself, where a critic trained on vertices only extrapolates.
+// - input_centre 0.5 [0]: the grey input scaled to [0, 1] minus 0.5 (still the grey frames).
+// - explore_eps 0.1 [0], warmup 2000 [256]: while training, a uniform move (never STOP,
+//   which ends the episode at -dirt left) with probability explore_eps, and always until
+//   the memory holds `warmup` tuples, so the critic sees every action before the actor moves;
+//   without it the critic's initial bias picks one direction and the actor follows it.
+// - ent_coef 0.03 [0]: an entropy bonus on the actor against the same collapse.
+// Others: gamma 0.95, actor_lr 1e-4, critic_lr 1e-3 (Adam, as Keras' default optimiser),
+// tau 0.01, batch 32, memory 50000, train_every 1 (vector steps per batch), dropout 0.4,
+// reward_scale 0.1. The learning test trains with dropout 0 and actor_lr 3e-4: the paper's
+// dropout 0.4 learns too slowly for a CI budget.
 #pragma once
 
 #include <memory>
