@@ -23,6 +23,7 @@ target_link_libraries(svc_nn PUBLIC svc_agent_arch)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/planner/CMakeLists.txt)
   add_subdirectory(planner)
 endif()
+add_subdirectory(record)
 
 # The algorithms and the program speak to the environment only through the client library.
 if(TARGET svc_client)

@@ -3,7 +3,7 @@ find_package(CLI11 REQUIRED)
 
 add_library(svc_agent_cli STATIC run.cc summary.cc)
 target_include_directories(svc_agent_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(svc_agent_cli PUBLIC svc_agents PRIVATE svc_warnings)
+target_link_libraries(svc_agent_cli PUBLIC svc_agents PRIVATE svc_record svc_warnings)
 
 add_executable(svc-agent main.cc)
 target_link_libraries(svc-agent PRIVATE svc_agent_cli CLI11::CLI11 svc_warnings)

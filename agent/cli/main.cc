@@ -114,6 +114,12 @@ int main(int argc, char** argv) {
   e->add_option("--load", eval.load, "checkpoint of a trained agent");
   e->add_option("--episodes", eval.episodes, "episodes to run")->capture_default_str();
   e->add_option("--csv", eval.csv, "CSV with one row per episode");
+  e->add_option("--record", eval.record,
+                "film the episode of --seed to FILE: .gif (animated), .avi (MJPG) or another "
+                "video container OpenCV can write");
+  e->add_option("--record-frames", eval.record_frames, "frames filmed at most")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 
   auto* l = app.add_subcommand("list", "list the agents");
 

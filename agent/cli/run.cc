@@ -10,6 +10,7 @@
 #include "svc/client/client.h"
 #include "svc/client/vector_env.h"
 #include "svc/nn/checkpoint.h"
+#include "svc/record/episode_recorder.h"
 
 namespace svc::agent {
 namespace {
@@ -145,6 +146,52 @@ Progress run_train(const RunOptions& o, std::ostream& out, const std::atomic<boo
   return p;
 }
 
+// Films the episode of `seed` for people to watch: the Figure 3 view before every step and
+// after the last. Autoreset is disabled so the last frame shows the ended episode.
+void record_episode(const RunOptions& o, std::ostream& out) {
+  ClientOptions co;
+  co.client_name = "svc-agent " + o.algo + " (recording)";
+  Client client(o.connect.front(), co);
+  RunOptions one = o;
+  one.envs = 1;
+  RemoteVectorEnv env(client, o.config, 1, o.seed, v1::AUTORESET_MODE_DISABLED);
+  auto agent = make_agent(one, env.spec(), 1);
+  agent->set_training(false);
+  record::RecorderOptions ro;
+  ro.max_frames = o.record_frames;
+  record::EpisodeRecorder recorder(o.record, ro);
+  auto film = [&] {
+    const Rendered r = env.render(0, v1::RENDER_FORMAT_RGB);
+    recorder.add_frame(r.height, r.width,
+                       {reinterpret_cast<const std::uint8_t*>(r.data.data()), r.data.size()});
+  };
+  const std::size_t size = env.observation_size();
+  std::vector<std::uint8_t> current = env.reset(o.seed).observations, actions(1);
+  film();
+  Info last;
+  const std::uint64_t bound = std::uint64_t{env.spec().max_steps()} + 1;
+  for (std::uint64_t step = 0; step < bound && !recorder.truncated(); ++step) {
+    const Observations obs{current, 1, size};
+    agent->act(obs, actions);
+    const Batch& b = env.step(actions);
+    agent->observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
+                              Observations{b.observations, 1, size}});
+    current = b.observations;
+    last = b.infos.front();
+    film();
+    if (b.terminated.front() || b.truncated.front()) break;
+  }
+  recorder.finish();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "recorded %d frames of the episode of seed %llu to %s%s: cleaned %u of %u in %u "
+                "steps\n",
+                recorder.frames(), static_cast<unsigned long long>(o.seed), o.record.c_str(),
+                recorder.truncated() ? " (cut at --record-frames)" : "", last.cleaned,
+                last.initial_dirt, last.steps);
+  out << line;
+}
+
 std::vector<EpisodeResult> run_eval(const RunOptions& o, std::ostream& out) {
   if (o.episodes < 1) throw std::invalid_argument("--episodes must be at least 1");
   RunOptions eo = o;
@@ -156,6 +203,7 @@ std::vector<EpisodeResult> run_eval(const RunOptions& o, std::ostream& out) {
   const auto results = evaluate(*agent, *c.env, o.episodes, o.seed);
   if (!o.csv.empty()) write_episode_csv(o.csv, o.algo, results);
   print_summary(out, o.algo, results);
+  if (!o.record.empty()) record_episode(o, out);
   return results;
 }
 

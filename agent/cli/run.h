@@ -29,6 +29,8 @@ struct RunOptions {
   // eval
   int episodes = 10;
   std::string csv;
+  std::string record;        // film the episode of `seed` to this GIF or video
+  int record_frames = 2000;  // at most this many frames
 };
 
 // A registry holding the built-in agents.
@@ -40,7 +42,7 @@ Progress run_train(const RunOptions& options, std::ostream& out,
                    const std::atomic<bool>* interrupted = nullptr);
 
 // Evaluates (from `load` when given: its algorithm must be `algo`), writes the `csv` and
-// prints the summary to `out`.
+// prints the summary to `out`; with `record`, also films the episode of `seed`.
 std::vector<EpisodeResult> run_eval(const RunOptions& options, std::ostream& out);
 
 }  // namespace svc::agent

@@ -3,6 +3,7 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/planner/CMakeLists.txt)
   add_subdirectory(planner)
 endif()
+add_subdirectory(record)
 if(NOT TARGET svc_agent_cli OR NOT TARGET svc-server OR NOT TARGET svc_server_process)
   return()
 endif()

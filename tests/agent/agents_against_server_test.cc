@@ -94,6 +94,32 @@ TEST_CASE("Evaluation is reproducible: same seed, same episodes") {
   }
 }
 
+TEST_CASE("eval --record films the evaluated episode for every agent") {
+  test::LocalServer server;
+  for (const auto& algo : default_registry().names()) {
+    DYNAMIC_SECTION(algo) {
+      RunOptions e = server.options(algo);
+      e.episodes = 1;
+      e.seed = 500;
+      e.record = temp_path(algo + ".gif");
+      std::ostringstream out;
+      const auto results = run_eval(e, out);
+      REQUIRE(results.size() == 1);
+      // One frame before the first step and one after every step: the whole episode.
+      const std::string expected = "recorded " + std::to_string(results[0].info.steps + 1) +
+                                   " frames of the episode of "
+                                   "seed 500";
+      CHECK_THAT(out.str(), Catch::Contains(expected));
+      std::ifstream gif(e.record, std::ios::binary);
+      std::string magic(6, '\0');
+      gif.read(magic.data(), 6);
+      CHECK(magic == "GIF89a");
+      CHECK(fs::file_size(e.record) > 1000);
+      fs::remove(e.record);
+    }
+  }
+}
+
 TEST_CASE("eval refuses a checkpoint of another algorithm or a corrupt one") {
   test::LocalServer server;
   RunOptions o = server.options("a2c");
