@@ -1,6 +1,7 @@
 // Maps a person drew: a PNG (one pixel a cell, nearest colour of SPEC.md's table, a red
 // pixel the start) or a text map (`#` wall, `.` clean, `d` dirt, `B` heavy dirt, `R` start).
 // Every way a file can be wrong is a MapError that says where.
+#include <cstdint>
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -118,7 +119,27 @@ Cell nearest_cell(int r, int g, int b) {
   return static_cast<Cell>(best);
 }
 
+// The size a PNG claims, from its IHDR chunk, so that a small file claiming a huge image is
+// refused before the decoder allocates it.
+void check_png_header(std::string_view bytes) {
+  if (bytes.size() < 24 || bytes.substr(12, 4) != "IHDR") {
+    throw MapError("the PNG cannot be decoded (no IHDR header: truncated or corrupt)");
+  }
+  auto be32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+    return v;
+  };
+  const std::uint32_t width = be32(16), height = be32(20);
+  if (width < kMinSide || height < kMinSide || width > kMaxSide || height > kMaxSide) {
+    throw MapError("a map must be " + std::to_string(kMinSide) + ".." + std::to_string(kMaxSide) +
+                   " pixels a side, this PNG is " + std::to_string(height) + " x " +
+                   std::to_string(width));
+  }
+}
+
 Map parse_png(std::string_view bytes) {
+  check_png_header(bytes);
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
   cv::Mat image;
   try {

@@ -105,6 +105,10 @@ TEST_CASE("bad map files are clear errors", "[map][file]") {
   for (std::size_t i = 16; i < corrupt.size(); i += 3) corrupt[i] = char(corrupt[i] ^ 0x5a);
   CHECK_THAT(map_error(corrupt), Catch::Contains("PNG"));
   CHECK_THAT(map_error(png.substr(0, 8)), Catch::Contains("PNG"));
+  // A few bytes claiming 30000 x 30000 pixels are refused before anything is decoded.
+  std::string huge = png.substr(0, 33);
+  huge.replace(16, 8, std::string("\x00\x00\x75\x30\x00\x00\x75\x30", 8));
+  CHECK_THAT(map_error(huge), Catch::Contains("30000 x 30000"));
 
   CHECK_THROWS_WITH(load_map_file("/nonexistent/map.png"), Catch::Contains("cannot open"));
 }
