@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs="$(nproc)"
 bash scripts/install-deps.sh
-bash scripts/build.sh "$@"
+bash scripts/build.sh -DSVC_BUILD_TESTS=ON "$@"
 (cd "${SVC_BUILD_DIR:-build}" && ctest --output-on-failure --timeout 900 -j "$jobs")
 if [ "${SVC_QUICK:-0}" = 1 ]; then
   exit 0

@@ -1,0 +1,6 @@
+# docker/ cannot be built here (no Docker engine); check what can be checked.
+find_program(SVC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SVC_SYSTEM_PYTHON AND TARGET svc-server AND TARGET svc-agent)
+  add_test(NAME "docker: files and runtime packages"
+           COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_docker.py ${CMAKE_BINARY_DIR})
+endif()
