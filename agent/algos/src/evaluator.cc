@@ -28,11 +28,9 @@ std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int epis
       const Observations obs{current, copies, size};
       agent.act(obs, actions);
       const Batch& b = env.step(actions);
-      next = b.observations;
+      where_actions_led(b, size, next);
       for (std::size_t k = 0; k < b.final_copies.size(); ++k) {
         const int c = b.final_copies[k];
-        std::copy_n(b.final_observations.begin() + static_cast<std::ptrdiff_t>(k * size), size,
-                    next.begin() + static_cast<std::ptrdiff_t>(c * size));
         if (c < in_round && !done[c]) {
           done[c] = 1;
           --remaining;

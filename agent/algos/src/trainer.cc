@@ -57,13 +57,8 @@ Progress train(Agent& agent, RemoteVectorEnv& env, const TrainOptions& options) 
     const Observations obs{current, copies, size};
     agent.act(obs, actions);
     const Batch& b = env.step(actions);
-    next = b.observations;
-    for (std::size_t k = 0; k < b.final_copies.size(); ++k) {
-      const int c = b.final_copies[k];
-      std::copy_n(b.final_observations.begin() + static_cast<std::ptrdiff_t>(k * size), size,
-                  next.begin() + static_cast<std::ptrdiff_t>(c * size));
-      window.add(b.final_infos[k]);
-    }
+    where_actions_led(b, size, next);
+    for (const Info& ended : b.final_infos) window.add(ended);
     agent.observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
                              Observations{next, copies, size}});
     current = b.observations;

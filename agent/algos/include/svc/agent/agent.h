@@ -5,10 +5,14 @@
 // talks to a server and every agent is driven - and measured - the same way.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
+#include <vector>
+
+#include "svc/client/client.h"
 
 namespace svc::nn {
 class CheckpointWriter;
@@ -37,6 +41,20 @@ struct Transition {
   // observation (the next act() sees the new episode's first one instead).
   Observations next_observations;
 };
+
+// Fills `next` with where each copy's action led (Transition::next_observations) from a
+// same-step-autoreset batch: its observations, with the ended copies' last observations put
+// back in place of their new episodes' first ones.
+inline void where_actions_led(const Batch& batch, std::size_t observation_size,
+                              std::vector<std::uint8_t>& next) {
+  next = batch.observations;
+  for (std::size_t k = 0; k < batch.final_copies.size(); ++k) {
+    std::copy_n(
+        batch.final_observations.begin() + static_cast<std::ptrdiff_t>(k * observation_size),
+        observation_size,
+        next.begin() + static_cast<std::ptrdiff_t>(batch.final_copies[k] * observation_size));
+  }
+}
 
 class Agent {
  public:
