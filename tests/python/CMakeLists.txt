@@ -35,7 +35,7 @@ foreach(module test_package test_transport test_spaces test_config test_curve)
 endforeach()
 
 if(TARGET svc-server)
-  foreach(module test_env test_vector_env test_faults test_random_agent)
+  foreach(module test_env test_vector_env test_faults test_random_agent test_curve_server)
     svc_python_test(${module} "SVC_SERVER=$<TARGET_FILE:svc-server>")
   endforeach()
 else()
