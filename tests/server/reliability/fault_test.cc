@@ -24,6 +24,15 @@ using svc::testing::ServerProcess;
 
 namespace {
 
+// Under AddressSanitizer freed memory waits in ASan's quarantine instead of going back to the
+// allocator, so resident memory says nothing about the server: the sanitized suite checks
+// that the faults are survived, the plain suite also checks the memory.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kMemoryMeasurable = false;
+#else
+constexpr bool kMemoryMeasurable = true;
+#endif
+
 long rss_kib(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");
   std::string line;
@@ -106,7 +115,9 @@ TEST_CASE("a client killed mid-episode has its copies reaped and the memory come
                                << " KiB");
   REQUIRE(peak > baseline + 8 * 1024);  // the copies were really there
   CHECK(eventually([&] { return server.log().find("reap") != std::string::npos; }, 15s));
-  CHECK(eventually([&] { return rss_kib(server.pid()) < baseline + 4 * 1024; }, 10s));
+  if (kMemoryMeasurable) {
+    CHECK(eventually([&] { return rss_kib(server.pid()) < baseline + 4 * 1024; }, 10s));
+  }
   INFO("after reaping " << rss_kib(server.pid()) << " KiB");
   svc::Client after(server.endpoint());
   CHECK(after.ping().count() > 0);
@@ -196,7 +207,7 @@ TEST_CASE("a client that never reads its replies cannot grow the server's memory
   const long after = rss_kib(server.pid());
   INFO("sent " << sent << " unread steps; server RSS " << baseline << " -> " << after << " KiB");
   CHECK(sent > 1000);
-  CHECK(after - baseline < 96 * 1024);
+  if (kMemoryMeasurable) CHECK(after - baseline < 96 * 1024);
   svc::Client other(server.endpoint());
   CHECK(other.ping().count() > 0);  // and everyone else is still served
 }
@@ -234,7 +245,7 @@ TEST_CASE("oversized and truncated messages are refused without memory growth", 
   CHECK(refused == 2000);
   const long after = rss_kib(server.pid());
   INFO("server RSS " << baseline << " -> " << after << " KiB");
-  CHECK(after - baseline < 8 * 1024);
+  if (kMemoryMeasurable) CHECK(after - baseline < 8 * 1024);
   svc::Client other(server.endpoint());
   CHECK(other.ping().count() > 0);
 }
