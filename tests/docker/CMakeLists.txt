@@ -1,4 +1,8 @@
 # docker/ cannot be built here (no Docker engine); check what can be checked.
+# The image is built plain: a sanitized build's programs need the sanitizer runtimes too.
+if(SVC_SANITIZE)
+  return()
+endif()
 find_program(SVC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(SVC_SYSTEM_PYTHON AND TARGET svc-server AND TARGET svc-agent)
   add_test(NAME "docker: files and runtime packages"
