@@ -25,7 +25,9 @@ std::ifstream open_or_throw(const std::string& path, const char* what) {
 
 // Z85 has '#' in its alphabet, so a key may start with one: a comment is a '#' line that is
 // not a key.
-bool is_comment(const std::string& line) { return line[0] == '#' && !is_curve_key(line); }
+bool is_comment(const std::string& line) {
+  return line[0] == '#' && !is_curve_key(line);
+}
 
 }  // namespace
 
