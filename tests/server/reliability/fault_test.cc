@@ -15,11 +15,13 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "eventually.h"
 #include "server_process.h"
 #include "svc/client/client.h"
 #include "svc/v1/svc.pb.h"
 
 using namespace std::chrono_literals;
+using svc::testing::eventually;
 using svc::testing::ServerProcess;
 
 namespace {
@@ -43,16 +45,6 @@ long rss_kib(pid_t pid) {
 }
 
 // Waits until `ok()` or `within` passes; true if it held.
-template <typename F>
-bool eventually(F ok, std::chrono::milliseconds within) {
-  const auto end = std::chrono::steady_clock::now() + within;
-  while (std::chrono::steady_clock::now() < end) {
-    if (ok()) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return ok();
-}
-
 std::string serialized(std::uint64_t id, const auto& fill) {
   svc::v1::Request r;
   r.set_request_id(id);

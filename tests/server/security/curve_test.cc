@@ -13,10 +13,12 @@
 #include <string>
 #include <thread>
 
+#include "eventually.h"
 #include "svc/client/client.h"
 #include "svc/client/curve_keys.h"
 
 using namespace std::chrono_literals;
+using svc::testing::eventually;
 namespace fs = std::filesystem;
 
 namespace {
@@ -31,16 +33,6 @@ struct TempDir {
   ~TempDir() { fs::remove_all(path); }
   std::string operator/(const std::string& name) const { return (path / name).string(); }
 };
-
-template <typename F>
-bool eventually(F ok, std::chrono::milliseconds within) {
-  const auto end = std::chrono::steady_clock::now() + within;
-  while (std::chrono::steady_clock::now() < end) {
-    if (ok()) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return ok();
-}
 
 int run(const std::string& command) {
   return std::system(command.c_str());
