@@ -33,10 +33,6 @@ if(SVC_SANITIZE)
   endif()
 endif()
 
-if(SVC_BUILD_SERVER AND NOT SVC_BUILD_CLIENT)
-  message(FATAL_ERROR "SVC_BUILD_SERVER needs SVC_BUILD_CLIENT: svc-server reads CurveZMQ key files with the client library")
-endif()
-
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 
@@ -47,6 +43,7 @@ if(SVC_BUILD_TESTS)
 endif()
 
 add_subdirectory(proto)
+add_subdirectory(curve)
 if(SVC_BUILD_SERVER)
   add_subdirectory(server)
 endif()

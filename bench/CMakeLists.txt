@@ -1,10 +1,7 @@
 # Benchmark programs: each prints readable lines and, last, one JSON object.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim_bench.cc AND TARGET svc_sim)
+if(TARGET svc_sim)
   add_executable(sim_bench sim_bench.cc)
   target_link_libraries(sim_bench PRIVATE svc_sim svc_warnings)
 endif()
-foreach(component wire agent)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
-    add_subdirectory(${component})
-  endif()
-endforeach()
+add_subdirectory(wire)
+add_subdirectory(agent)

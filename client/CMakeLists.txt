@@ -7,7 +7,6 @@ add_library(svc_client STATIC
   src/batch_decode.cc
   src/config_field.cc
   src/vector_env.cc
-  src/curve_keys.cc
 )
 add_library(svc::client ALIAS svc_client)
 target_include_directories(svc_client PUBLIC
@@ -36,3 +35,5 @@ install(FILES
   ${CMAKE_CURRENT_BINARY_DIR}/svc_clientConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/svc_clientConfigVersion.cmake
   DESTINATION ${SVC_CLIENT_CMAKE_DIR} COMPONENT client)
+
+add_subdirectory(python)

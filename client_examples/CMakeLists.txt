@@ -1,5 +1,2 @@
-foreach(dir cpp python)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(cpp)
+add_subdirectory(python)

@@ -8,7 +8,7 @@ seconds="${1:-60}"
 build_dir="${SVC_FUZZ_BUILD_DIR:-build-fuzz}"
 CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSVC_FUZZ=ON -DSVC_SANITIZE=ON -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" \
-  -DSVC_BUILD_AGENT=OFF -DSVC_BUILD_TESTS=OFF -DSVC_BUILD_BENCH=OFF >/dev/null
+  -DSVC_BUILD_AGENT=OFF -DSVC_BUILD_CLIENT=OFF -DSVC_BUILD_TESTS=OFF -DSVC_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build_dir" -j "$(nproc)" --target server_fuzzer make_corpus
 corpus="$build_dir/fuzz-corpus"
 mkdir -p "$corpus"

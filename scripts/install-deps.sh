@@ -9,26 +9,43 @@ BUILD_PACKAGES=(
   libzmq3-dev cppzmq-dev
   libprotobuf-dev protobuf-compiler
   libeigen3-dev
-  libopencv-dev
+  libpng-dev libgif-dev libopencv-dev
   libspdlog-dev libfmt-dev
   catch2 libcli11-dev
   clang clang-format libclang-rt-14-dev
 )
-# The shared libraries the built programs load: what a slim runtime image needs.
-RUNTIME_LIBRARIES=(
-  libzmq5 libprotobuf32 libspdlog1.10 libfmt9
-  libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libopencv-videoio406
+# The shared libraries svc-server loads: all a server image needs (docker/Dockerfile's
+# `server` stage). PNG through libpng, so no OpenCV here.
+SERVER_LIBRARIES=(
+  libzmq5 libprotobuf32 libspdlog1.10 libfmt9 libpng16-16
+)
+# What svc-agent loads besides: GIF films through giflib, videos through OpenCV's videoio.
+AGENT_LIBRARIES=(
+  libgif7 libopencv-core406 libopencv-imgproc406 libopencv-videoio406
 )
 # The Python client, the comparison script and its plots.
 PYTHON_PACKAGES=(
   python3 python3-zmq python3-protobuf python3-numpy python3-matplotlib python3-pil
 )
+# pip install --no-build-isolation ./client/python into a venv (tests/client/python/test_install.py);
+# Gymnasium's check_env (test_gymnasium.py, vendored Gymnasium) imports cloudpickle; the
+# compose check (tests/docker/test_compose.py) parses YAML.
+PYTHON_DEV_PACKAGES=(
+  python3-venv python3-pip python3-setuptools python3-cloudpickle python3-typing-extensions
+  python3-yaml
+)
+# scripts/container-check.sh runs the image's programs under an emulated Haswell and Nehalem.
+CONTAINER_CHECK_PACKAGES=(
+  qemu-user
+)
 
 case "${1:-all}" in
   build) PACKAGES=("${BUILD_PACKAGES[@]}") ;;
-  runtime) PACKAGES=("${RUNTIME_LIBRARIES[@]}" "${PYTHON_PACKAGES[@]}") ;;
-  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}") ;;
-  *) echo "usage: $0 [all|build|runtime]" >&2; exit 2 ;;
+  server) PACKAGES=("${SERVER_LIBRARIES[@]}") ;;
+  runtime) PACKAGES=("${SERVER_LIBRARIES[@]}" "${AGENT_LIBRARIES[@]}" "${PYTHON_PACKAGES[@]}") ;;
+  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}" "${PYTHON_DEV_PACKAGES[@]}") ;;
+  container-check) PACKAGES=("${CONTAINER_CHECK_PACKAGES[@]}") ;;
+  *) echo "usage: $0 [all|build|server|runtime|container-check]" >&2; exit 2 ;;
 esac
 
 SUDO=""

@@ -1,4 +1,2 @@
 add_subdirectory(sim)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/daemon/CMakeLists.txt)
-  add_subdirectory(daemon)
-endif()
+add_subdirectory(daemon)

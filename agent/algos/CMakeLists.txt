@@ -14,12 +14,8 @@ add_library(svc_agents STATIC
   src/reinforce.cc
   src/trainer.cc
   src/evaluator.cc
+  src/greedy_agent.cc
 )
 add_library(svc::agents ALIAS svc_agents)
 target_include_directories(svc_agents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(svc_agents PUBLIC svc_nn svc_client PRIVATE svc_warnings)
-if(TARGET svc_planner)
-  target_sources(svc_agents PRIVATE src/greedy_agent.cc)
-  target_compile_definitions(svc_agents PRIVATE SVC_HAVE_PLANNER)
-  target_link_libraries(svc_agents PRIVATE svc_planner)
-endif()
+target_link_libraries(svc_agents PUBLIC svc_nn svc_client PRIVATE svc_planner svc_warnings)

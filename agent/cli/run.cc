@@ -146,8 +146,18 @@ Progress run_train(const RunOptions& o, std::ostream& out, const std::atomic<boo
   return p;
 }
 
+// The caption under a film's frame: who plays, the step, the dirt cleaned so far, the return.
+std::string film_caption(const std::string& algo, const Info& info) {
+  char text[160];
+  std::snprintf(text, sizeof text, "%s  step %u  dirt cleaned %u/%u (%.1f%%)  return %.1f",
+                algo.c_str(), info.steps, info.cleaned, info.initial_dirt,
+                100.0 * info.dirt_cleaned, info.episode_return);
+  return text;
+}
+
 // Films the episode of `seed` for people to watch: the Figure 3 view before every step and
-// after the last. Autoreset is disabled so the last frame shows the ended episode.
+// after the last, each with its caption. Autoreset is disabled so the last frame shows the
+// ended episode.
 void record_episode(const RunOptions& o, std::ostream& out) {
   ClientOptions co;
   co.client_name = "svc-agent " + o.algo + " (recording)";
@@ -159,16 +169,19 @@ void record_episode(const RunOptions& o, std::ostream& out) {
   agent->set_training(false);
   record::RecorderOptions ro;
   ro.max_frames = o.record_frames;
+  ro.captions = true;
   record::EpisodeRecorder recorder(o.record, ro);
-  auto film = [&] {
+  auto film = [&](const Info& info) {
     const Rendered r = env.render(0, v1::RENDER_FORMAT_RGB);
     recorder.add_frame(r.height, r.width,
-                       {reinterpret_cast<const std::uint8_t*>(r.data.data()), r.data.size()});
+                       {reinterpret_cast<const std::uint8_t*>(r.data.data()), r.data.size()},
+                       film_caption(o.algo, info));
   };
   const std::size_t size = env.observation_size();
-  std::vector<std::uint8_t> current = env.reset(o.seed).observations, actions(1);
-  film();
-  Info last;
+  const Batch& first = env.reset(o.seed);
+  std::vector<std::uint8_t> current = first.observations, actions(1);
+  Info last = first.infos.front();
+  film(last);
   const std::uint64_t bound = std::uint64_t{env.spec().max_steps()} + 1;
   for (std::uint64_t step = 0; step < bound && !recorder.truncated(); ++step) {
     const Observations obs{current, 1, size};
@@ -178,7 +191,7 @@ void record_episode(const RunOptions& o, std::ostream& out) {
                               Observations{b.observations, 1, size}});
     current = b.observations;
     last = b.infos.front();
-    film();
+    film(last);
     if (b.terminated.front() || b.truncated.front()) break;
   }
   recorder.finish();

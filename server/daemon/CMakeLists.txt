@@ -21,8 +21,7 @@ target_link_libraries(svc_server_core
 target_compile_definitions(svc_server_core PRIVATE SVC_VERSION="${PROJECT_VERSION}")
 
 add_executable(svc-server src/main.cc src/curve_auth.cc)
-# svc_client for its CurveZMQ key files, the format clients read too.
-target_link_libraries(svc-server PRIVATE svc_server_core svc_client cppzmq CLI11::CLI11 svc_warnings)
+target_link_libraries(svc-server PRIVATE svc_server_core svc_curve cppzmq CLI11::CLI11 svc_warnings)
 install(TARGETS svc-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)
 
 # Starts a svc-server as a child process on a free loopback port: for tests and benchmarks.

@@ -1,6 +1,7 @@
 # The simulator: a pure library (no sockets, no logging, no global state) that the server,
 # the tests and the benchmarks all use.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+# PNG (map files, renders) through libpng: a server image needs no OpenCV.
+find_package(PNG REQUIRED)
 
 add_library(svc_sim STATIC
   src/config.cc
@@ -13,11 +14,14 @@ add_library(svc_sim STATIC
   src/env.cc
   src/vector_env.cc
   src/render.cc
+  src/png_codec.cc
 )
 add_library(svc::sim ALIAS svc_sim)
 target_include_directories(svc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(svc_sim PRIVATE svc_warnings ${OpenCV_LIBS})
-target_include_directories(svc_sim PRIVATE ${OpenCV_INCLUDE_DIRS})
+# By path, not PNG::PNG: an imported target is not seen from the consumers' folders, where a
+# static library's dependencies are linked.
+target_link_libraries(svc_sim PRIVATE svc_warnings ${PNG_LIBRARIES})
+target_include_directories(svc_sim PRIVATE ${PNG_INCLUDE_DIRS})
 # No fused multiply-add contraction: rewards and returns must be the same sums on every machine.
 target_compile_options(svc_sim PRIVATE -ffp-contract=off)
 set_target_properties(svc_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)

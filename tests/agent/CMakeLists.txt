@@ -1,8 +1,6 @@
 # The agents' tests: each agent against a real svc-server started by the test, and the
 # learning tests. (The network library's own tests are in tests/agent/nn.)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/planner/CMakeLists.txt)
-  add_subdirectory(planner)
-endif()
+add_subdirectory(planner)
 add_subdirectory(record)
 if(NOT TARGET svc_agent_cli OR NOT TARGET svc-server OR NOT TARGET svc_server_process)
   return()
@@ -13,15 +11,15 @@ target_compile_definitions(svc_agent_test_support INTERFACE
   SVC_SERVER_BINARY="$<TARGET_FILE:svc-server>"
   SVC_AGENT_BINARY="$<TARGET_FILE:svc-agent>")
 target_link_libraries(svc_agent_test_support INTERFACE svc_agent_cli svc_server_process
-  Catch2::Catch2)
+  Catch2::Catch2WithMain)
 
-add_executable(svc_agent_tests main.cc agents_against_server_test.cc parameters_test.cc)
+add_executable(svc_agent_tests agents_against_server_test.cc parameters_test.cc)
 target_link_libraries(svc_agent_tests PRIVATE svc_agent_test_support svc_warnings)
 add_dependencies(svc_agent_tests svc-server svc-agent)
 catch_discover_tests(svc_agent_tests TEST_PREFIX "agent: " PROPERTIES TIMEOUT 300)
 
 # Learning: each learner must clean clearly more than the random walk on held-out maps.
-add_executable(svc_agent_learning_tests main.cc learning_test.cc)
+add_executable(svc_agent_learning_tests learning_test.cc)
 target_link_libraries(svc_agent_learning_tests PRIVATE svc_agent_test_support svc_warnings)
 add_dependencies(svc_agent_learning_tests svc-server)
 catch_discover_tests(svc_agent_learning_tests TEST_PREFIX "agent learning: "

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
-"""Checks docker/ with what runs here without a Docker engine: every file the Dockerfile
-copies exists, both stages install through scripts/install-deps.sh, the runtime package list
-provides every shared library the installed programs need (readelf + dpkg), and the compose
-file's services use the image and flags that exist."""
+"""Checks docker/Dockerfile with what runs here without a Docker engine: every file it copies
+exists, every stage installs through scripts/install-deps.sh, and the package lists provide
+every shared library the programs need (readelf + dpkg): the server image's list svc-server's,
+the runtime image's svc-agent's. (test_compose.py checks compose.yaml; scripts/container-check.sh
+builds and runs the images.)"""
 import os
 import re
 import subprocess
@@ -18,11 +19,13 @@ def read(path):
         return f.read()
 
 
-def runtime_packages():
-    out = subprocess.run(["bash", "-c", "source <(sed -n '/^RUNTIME_LIBRARIES=(/,/^)/p;"
-                          "/^PYTHON_PACKAGES=(/,/^)/p' scripts/install-deps.sh); "
-                          "echo ${RUNTIME_LIBRARIES[@]} ${PYTHON_PACKAGES[@]}"],
-                         cwd=ROOT, capture_output=True, text=True, check=True)
+def packages(*lists):
+    """The packages of install-deps.sh's named lists."""
+    script = "; ".join(f"source <(sed -n '/^{name}=(/,/^)/p' scripts/install-deps.sh)"
+                       for name in lists)
+    echo = " ".join(f"${{{name}[@]}}" for name in lists)
+    out = subprocess.run(["bash", "-c", f"{script}; echo {echo}"], cwd=ROOT,
+                         capture_output=True, text=True, check=True)
     return set(out.stdout.split())
 
 
@@ -33,16 +36,24 @@ class Dockerfile(unittest.TestCase):
             if m and m.group(1) != ".":
                 self.assertTrue(os.path.exists(os.path.join(ROOT, m.group(1))), line)
 
-    def test_both_stages_install_with_the_shared_script(self):
+    def test_every_stage_installs_with_the_shared_script(self):
         text = read("docker/Dockerfile")
-        self.assertIn("install-deps.sh build", text)
-        self.assertIn("install-deps.sh runtime", text)
-        self.assertEqual(len(re.findall(r"^FROM ", text, re.M)), 2)
+        stages = re.findall(r"^FROM (\S+) AS (\S+)", text, re.M)
+        self.assertEqual(stages, [("debian:12", "build"), ("debian:12-slim", "server"),
+                                  ("server", "runtime")])
+        for group in ("build", "server", "runtime"):
+            self.assertIn(f"install-deps.sh {group} ", text)
 
-    def test_runtime_packages_provide_every_needed_library(self):
+    def test_the_image_targets_x86_64_v3(self):
+        self.assertIn("-DSVC_AGENT_ARCH=x86-64-v3", read("docker/Dockerfile"))
+
+    def test_package_lists_provide_every_needed_library(self):
         base = {"libc6", "libgcc-s1", "libstdc++6"}  # in every Debian image
-        provided = runtime_packages() | base
-        for program in ("server/daemon/svc-server", "agent/cli/svc-agent"):
+        server = packages("SERVER_LIBRARIES") | base
+        runtime = packages("SERVER_LIBRARIES", "AGENT_LIBRARIES", "PYTHON_PACKAGES") | base
+        self.assertFalse({p for p in server if "opencv" in p}, "the server image has OpenCV")
+        for program, provided in (("server/daemon/svc-server", server),
+                                  ("agent/cli/svc-agent", runtime)):
             path = os.path.join(BUILD, program)
             if not os.path.exists(path):
                 self.skipTest(f"{path} is not built")
@@ -53,15 +64,9 @@ class Dockerfile(unittest.TestCase):
             for lib in needed:
                 owners = subprocess.run(["dpkg", "-S", f"*/{lib}"], capture_output=True,
                                         text=True).stdout
-                packages = {l.split(":")[0] for l in owners.splitlines()}
-                self.assertTrue(packages & provided,
-                                f"{program} needs {lib} from {packages}, not in the runtime list")
-
-    def test_compose_services(self):
-        text = read("docker/compose.yaml")
-        self.assertIn("--bind tcp://$$(hostname -i):5555", text)
-        self.assertIn("tcp://server:5555", text)
-        self.assertIn("image: svc:latest", text)
+                owners_of = {l.split(":")[0] for l in owners.splitlines()}
+                self.assertTrue(owners_of & provided,
+                                f"{program} needs {lib} from {owners_of}, not in its image's list")
 
 
 if __name__ == "__main__":

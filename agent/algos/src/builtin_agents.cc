@@ -1,11 +1,9 @@
+#include "greedy_agent.h"
 #include "svc/agent/a2c.h"
 #include "svc/agent/random_agent.h"
 #include "svc/agent/registry.h"
 #include "svc/agent/reinforce.h"
 #include "svc/agent/svc_a2c.h"
-#ifdef SVC_HAVE_PLANNER
-#include "greedy_agent.h"
-#endif
 
 namespace svc::agent {
 
@@ -18,10 +16,8 @@ void register_builtin_agents(Registry& r) {
         [](AgentOptions& o) { return std::make_unique<SvcA2c>(o); });
   r.add("a2c", "synchronous advantage actor-critic (Mnih et al. 2016, SB3 defaults)",
         [](AgentOptions& o) { return std::make_unique<A2c>(o); });
-#ifdef SVC_HAVE_PLANNER
   r.add("greedy", "BFS to the nearest seen dirt, then the nearest frontier (agent/planner)",
         [](AgentOptions& o) { return std::make_unique<GreedyAgent>(o); });
-#endif
 }
 
 }  // namespace svc::agent

@@ -32,6 +32,23 @@ std::string size_text(int height, int width) {
   return std::to_string(width) + "x" + std::to_string(height);
 }
 
+// Writes `text` in white, left-aligned, into the black band of rows [top, top + kCaptionHeight)
+// of an RGB frame, the type scaled down to fit the width. Hershey's stroke font with 8-
+// connected lines and no anti-aliasing, so every pixel is black or white.
+void draw_caption(std::uint8_t* rgb, int height, int width, int top, std::string_view text) {
+  cv::Mat frame(height, width, CV_8UC3, rgb);
+  cv::Mat band = frame(cv::Rect(0, top, width, kCaptionHeight));
+  band.setTo(cv::Scalar(0, 0, 0));
+  const std::string line(text);
+  constexpr int font = cv::FONT_HERSHEY_PLAIN;
+  int baseline = 0;
+  const cv::Size at_one = cv::getTextSize(line, font, 1.0, 1, &baseline);
+  const double scale = std::min(1.0, double(width - 4) / std::max(1, at_one.width));
+  const int text_height = int(at_one.height * scale);
+  cv::putText(band, line, cv::Point(2, (kCaptionHeight + text_height) / 2), font, scale,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_8);
+}
+
 // The codec a container is usually paired with; 'mp4v' (MPEG-4 part 2) is the one FFmpeg
 // builds always have an encoder for, unlike H.264.
 int fourcc_for(const std::string& ext) {
@@ -59,10 +76,11 @@ struct EpisodeRecorder::Impl {
   int in_height = 0, in_width = 0;    // the first frame's size, as given
   int out_height = 0, out_width = 0;  // as written
   int factor = 1;                     // in = out * factor (up to the remainder cut off)
+  int picture_height = 0;             // out_height without the caption band
 
   std::optional<detail::GifWriter> gif;
   std::vector<std::uint8_t> indices;
-  std::vector<std::uint8_t> shrunk;  // the shrunk RGB frame, when factor > 1
+  std::vector<std::uint8_t> shrunk;  // the shrunk (or captioned) RGB frame
 
   cv::VideoWriter video;
   cv::Mat bgr;
@@ -140,7 +158,8 @@ EpisodeRecorder::~EpisodeRecorder() {
   }
 }
 
-void EpisodeRecorder::add_frame(int height, int width, std::span<const std::uint8_t> rgb) {
+void EpisodeRecorder::add_frame(int height, int width, std::span<const std::uint8_t> rgb,
+                                std::string_view caption) {
   Impl& s = *impl_;
   if (s.finished)
     throw std::logic_error("episode recording to '" + s.path +
@@ -153,6 +172,9 @@ void EpisodeRecorder::add_frame(int height, int width, std::span<const std::uint
                                 size_text(height, width) + " RGB frame needs " +
                                 std::to_string(std::size_t(height) * width * 3) + " bytes, got " +
                                 std::to_string(rgb.size()));
+  if (!s.options.captions && !caption.empty())
+    throw std::invalid_argument("episode recording to '" + s.path +
+                                "': a caption without RecorderOptions::captions");
   if (s.frames > 0 || s.dropped > 0) {
     if (height != s.in_height || width != s.in_width)
       throw std::invalid_argument("episode recording to '" + s.path + "': frame " +
@@ -164,7 +186,8 @@ void EpisodeRecorder::add_frame(int height, int width, std::span<const std::uint
     s.in_width = width;
     s.factor = (width + s.options.max_width - 1) / s.options.max_width;
     s.out_width = std::max(1, width / s.factor);
-    s.out_height = std::max(1, height / s.factor);
+    s.picture_height = std::max(1, height / s.factor);
+    s.out_height = s.picture_height + (s.options.captions ? kCaptionHeight : 0);
   }
   if (s.frames >= s.options.max_frames) {
     ++s.dropped;
@@ -174,10 +197,10 @@ void EpisodeRecorder::add_frame(int height, int width, std::span<const std::uint
   // Nearest neighbour from the middle of each factor x factor block, so a cell's border
   // pixels (if a render ever draws any) do not decide its colour.
   std::span<const std::uint8_t> frame = rgb;
-  if (s.factor > 1) {
+  if (s.factor > 1 || s.options.captions) {
     const int f = s.factor;
     s.shrunk.resize(std::size_t(s.out_height) * s.out_width * 3);
-    for (int y = 0; y < s.out_height; ++y) {
+    for (int y = 0; y < s.picture_height; ++y) {
       const int sy = std::min(height - 1, y * f + f / 2);
       for (int x = 0; x < s.out_width; ++x) {
         const int sx = std::min(width - 1, x * f + f / 2);
@@ -188,6 +211,8 @@ void EpisodeRecorder::add_frame(int height, int width, std::span<const std::uint
         to[2] = from[2];
       }
     }
+    if (s.options.captions)
+      draw_caption(s.shrunk.data(), s.out_height, s.out_width, s.picture_height, caption);
     frame = s.shrunk;
   }
 

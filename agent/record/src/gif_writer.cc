@@ -1,52 +1,13 @@
 #include "gif_writer.h"
 
+#include <gif_lib.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 #include <utility>
 
 namespace svc::record::detail {
-namespace {
-
-// LZW codes are at most 12 bits, so the table holds 4096 codes (GIF89a, appendix F).
-constexpr int kMaxCodeBits = 12;
-constexpr int kMaxCodes = 1 << kMaxCodeBits;
-
-// Packs variable-width codes least significant bit first, as GIF's LZW stream is.
-class BitPacker {
- public:
-  void put(int code, int width) {
-    buffer_ |= std::uint32_t(code) << bits_;
-    bits_ += width;
-    while (bits_ >= 8) {
-      bytes_.push_back(std::uint8_t(buffer_ & 0xFF));
-      buffer_ >>= 8;
-      bits_ -= 8;
-    }
-  }
-  std::vector<std::uint8_t> take() {
-    if (bits_ > 0) bytes_.push_back(std::uint8_t(buffer_ & 0xFF));
-    buffer_ = 0;
-    bits_ = 0;
-    return std::move(bytes_);
-  }
-
- private:
-  std::uint32_t buffer_ = 0;  // < 2^(7+12) bits pending: fits
-  int bits_ = 0;
-  std::vector<std::uint8_t> bytes_;
-};
-
-void put_u16(std::ofstream& out, int value) {
-  const char bytes[2] = {char(value & 0xFF), char((value >> 8) & 0xFF)};
-  out.write(bytes, 2);
-}
-
-void put_u8(std::ofstream& out, int value) {
-  out.put(char(value & 0xFF));
-}
-
-}  // namespace
 
 std::uint8_t nearest_palette_index(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   int best = 0;
@@ -64,87 +25,48 @@ std::uint8_t nearest_palette_index(std::uint8_t r, std::uint8_t g, std::uint8_t 
   return std::uint8_t(best);
 }
 
-std::vector<std::uint8_t> lzw_encode(std::span<const std::uint8_t> indices, int min_code_size) {
-  const int clear_code = 1 << min_code_size;
-  const int end_code = clear_code + 1;
-  const int first_free = clear_code + 2;
-  const int alphabet = clear_code;
-  // The string table as a trie: child[code * alphabet + index] is the code of string(code)
-  // followed by index, 0 for none (0 is a single-index code, never anyone's child). With 8
-  // indices that is 64 KiB, cheaper than hashing.
-  std::vector<std::uint16_t> child(std::size_t(kMaxCodes) * alphabet, 0);
-  BitPacker bits;
-  int width = min_code_size + 1;
-  int next_code = first_free;
-  bits.put(clear_code, width);
-  if (indices.empty()) {
-    bits.put(end_code, width);
-    return bits.take();
+GifWriter::GifWriter(std::string path) : path_(std::move(path)) {
+  int error = 0;
+  gif_ = EGifOpenFileName(path_.c_str(), /*TestExistence=*/false, &error);
+  if (!gif_) {
+    throw std::runtime_error("cannot create the GIF file '" + path_ +
+                             "': " + GifErrorString(error));
   }
-  int prefix = indices[0];
-  for (std::size_t i = 1; i < indices.size(); ++i) {
-    const int index = indices[i];
-    std::uint16_t& slot = child[std::size_t(prefix) * alphabet + index];
-    if (slot != 0) {
-      prefix = slot;
-      continue;
-    }
-    bits.put(prefix, width);
-    if (next_code < kMaxCodes) {
-      slot = std::uint16_t(next_code++);
-      // The decoder builds its table one code behind us: when it reads our next code it has
-      // next_code - 1 entries, and it widens once that count reaches 2^width. So we widen
-      // when next_code passes 2^width, not when it reaches it.
-      if (next_code > (1 << width) && width < kMaxCodeBits) ++width;
-    } else {
-      // Table full: start over rather than keep coding with a frozen table, which adapts
-      // badly as the picture changes down the frame. The clear code goes at the current
-      // (12-bit) width; the decoder is at 12 bits too.
-      bits.put(clear_code, width);
-      std::fill(child.begin(), child.end(), std::uint16_t(0));
-      width = min_code_size + 1;
-      next_code = first_free;
-    }
-    prefix = index;
-  }
-  bits.put(prefix, width);
-  // After reading that last code the decoder adds its entry and may widen before it reads the
-  // end code: follow it, or the end code is read one bit short.
-  if (next_code + 1 > (1 << width) && width < kMaxCodeBits) ++width;
-  bits.put(end_code, width);
-  return bits.take();
+  EGifSetGifVersion(gif_, /*gif89=*/true);
 }
 
-GifWriter::GifWriter(std::string path) : path_(std::move(path)) {
-  out_.open(path_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error("cannot create the GIF file '" + path_ + "'");
+GifWriter::~GifWriter() {
+  close_file();
+}
+
+void GifWriter::close_file() {
+  if (!gif_) return;
+  int error = 0;
+  EGifCloseFile(gif_, &error);  // frees gif_ whatever the result
+  gif_ = nullptr;
 }
 
 void GifWriter::write_header() {
-  out_.write("GIF89a", 6);
-  // Logical screen descriptor: size, then a global colour table of 2^kPaletteBits entries
-  // (flag 0x80, 8 bits a primary 0x70, size field kPaletteBits - 1), background index 0.
-  put_u16(out_, width_);
-  put_u16(out_, height_);
-  put_u8(out_, 0x80 | 0x70 | (kPaletteBits - 1));
-  put_u8(out_, 0);
-  put_u8(out_, 0);
-  for (const auto& colour : kPalette)
-    for (std::uint8_t channel : colour) put_u8(out_, channel);
+  ColorMapObject* palette = GifMakeMapObject(1 << kPaletteBits, nullptr);
+  if (!palette) throw std::bad_alloc();
+  for (int i = 0; i < (1 << kPaletteBits); ++i)
+    palette->Colors[i] = GifColorType{kPalette[i][0], kPalette[i][1], kPalette[i][2]};
+  // 8 bits a primary in the palette, background index 0.
+  const int status = EGifPutScreenDesc(gif_, width_, height_, 8, 0, palette);
+  GifFreeMapObject(palette);
+  check(status, "writing the header of");
   // NETSCAPE2.0 application extension: loop count 0 = forever. Without it most viewers play
   // the episode once and stop on the last frame.
-  put_u8(out_, 0x21);
-  put_u8(out_, 0xFF);
-  put_u8(out_, 11);
-  out_.write("NETSCAPE2.0", 11);
-  put_u8(out_, 3);
-  put_u8(out_, 1);
-  put_u16(out_, 0);
-  put_u8(out_, 0);
+  const unsigned char loop[3] = {1, 0, 0};
+  check(EGifPutExtensionLeader(gif_, APPLICATION_EXT_FUNC_CODE), "writing the header of");
+  check(EGifPutExtensionBlock(gif_, 11, "NETSCAPE2.0"), "writing the header of");
+  check(EGifPutExtensionBlock(gif_, 3, loop), "writing the header of");
+  check(EGifPutExtensionTrailer(gif_), "writing the header of");
 }
 
 void GifWriter::add_frame(int width, int height, std::span<const std::uint8_t> indices,
                           int delay_cs) {
+  if (!gif_) throw std::logic_error("GIF file '" + path_ + "' already closed");
   if (width <= 0 || height <= 0 || width > 0xFFFF || height > 0xFFFF)
     throw std::invalid_argument("GIF frame size " + std::to_string(width) + "x" +
                                 std::to_string(height) + " out of range");
@@ -197,53 +119,45 @@ void GifWriter::add_frame(int width, int height, std::span<const std::uint8_t> i
           !first && indices[row + x] == previous_[row + x] ? kTransparentIndex : indices[row + x];
   }
 
-  // Graphic control extension: disposal 1 (leave this frame for the next to draw on), the
-  // delay, and after the first frame the transparent index (the first must paint everything).
-  put_u8(out_, 0x21);
-  put_u8(out_, 0xF9);
-  put_u8(out_, 4);
-  put_u8(out_, (1 << 2) | (first ? 0 : 1));
-  put_u16(out_, std::clamp(delay_cs, 0, 0xFFFF));
-  put_u8(out_, first ? 0 : kTransparentIndex);
-  put_u8(out_, 0);
-  // Image descriptor: the rectangle, no local colour table, not interlaced.
-  put_u8(out_, 0x2C);
-  put_u16(out_, left);
-  put_u16(out_, top);
-  put_u16(out_, rect_width);
-  put_u16(out_, rect_height);
-  put_u8(out_, 0);
-  // The LZW minimum code size (at least 2 by the spec), then the codes in sub-blocks of at
-  // most 255 bytes, each after its length, and an empty block to end.
-  put_u8(out_, kPaletteBits);
-  const std::vector<std::uint8_t> data = lzw_encode(scratch_, kPaletteBits);
-  for (std::size_t at = 0; at < data.size(); at += 255) {
-    const std::size_t n = std::min<std::size_t>(255, data.size() - at);
-    put_u8(out_, int(n));
-    out_.write(reinterpret_cast<const char*>(data.data() + at), std::streamsize(n));
-  }
-  put_u8(out_, 0);
-  check("writing a frame to");
+  // Graphic control: disposal "do not dispose" (leave this frame for the next to draw on),
+  // the delay, and after the first frame the transparent index (the first paints everything).
+  GraphicsControlBlock control{};
+  control.DisposalMode = DISPOSE_DO_NOT;
+  control.UserInputFlag = false;
+  control.DelayTime = std::clamp(delay_cs, 0, 0xFFFF);
+  control.TransparentColor = first ? NO_TRANSPARENT_COLOR : kTransparentIndex;
+  GifByteType extension[4];
+  const std::size_t length = EGifGCBToExtension(&control, extension);
+  check(EGifPutExtension(gif_, GRAPHICS_EXT_FUNC_CODE, int(length), extension),
+        "writing a frame to");
+  check(EGifPutImageDesc(gif_, left, top, rect_width, rect_height, false, nullptr),
+        "writing a frame to");
+  for (int y = 0; y < rect_height; ++y)
+    check(EGifPutLine(gif_, scratch_.data() + std::size_t(y) * rect_width, rect_width),
+          "writing a frame to");
 
   previous_.assign(indices.begin(), indices.end());
 }
 
 void GifWriter::finish() {
-  put_u8(out_, 0x3B);
-  out_.flush();
-  check("finishing");
-  out_.close();
-  check("closing");
+  if (!gif_) throw std::logic_error("GIF file '" + path_ + "' already closed");
+  int error = 0;
+  const int status = EGifCloseFile(gif_, &error);  // writes the trailer, frees gif_
+  gif_ = nullptr;
+  if (status != GIF_OK)
+    throw std::runtime_error("error finishing the GIF file '" + path_ +
+                             "': " + GifErrorString(error));
 }
 
 void GifWriter::discard() {
-  out_.close();
+  close_file();
   std::remove(path_.c_str());
 }
 
-void GifWriter::check(const char* what) {
-  if (!out_)
-    throw std::runtime_error(std::string("error ") + what + " the GIF file '" + path_ + "'");
+void GifWriter::check(int status, const char* what) {
+  if (status != GIF_OK)
+    throw std::runtime_error(std::string("error ") + what + " the GIF file '" + path_ +
+                             "': " + GifErrorString(gif_ ? gif_->Error : 0));
 }
 
 }  // namespace svc::record::detail

@@ -1,13 +1,14 @@
-// The animated-GIF encoder behind EpisodeRecorder's .gif format (GIF89a, the 1990 spec).
-// Internal to svc_record; its tests reach it through the recorder.
+// The animated-GIF writer behind EpisodeRecorder's .gif format: giflib (libgif) encodes, this
+// chooses what to store. Internal to svc_record; its tests reach it through the recorder.
 #pragma once
 
 #include <array>
 #include <cstdint>
-#include <fstream>
 #include <span>
 #include <string>
 #include <vector>
+
+struct GifFileType;
 
 namespace svc::record::detail {
 
@@ -33,16 +34,13 @@ inline constexpr std::array<std::array<std::uint8_t, 3>, 8> kPalette = {{
 // The opaque palette index nearest to (r, g, b) in RGB distance; ties go to the lower index.
 std::uint8_t nearest_palette_index(std::uint8_t r, std::uint8_t g, std::uint8_t b);
 
-// The LZW code stream of `indices` (each < 2^min_code_size) as GIF stores it: clear code
-// first, codes packed LSB first, the code width growing from min_code_size+1 to 12 bits, a
-// clear code and table reset whenever the 4096-entry table is full, the end code last.
-// Not yet split into sub-blocks.
-std::vector<std::uint8_t> lzw_encode(std::span<const std::uint8_t> indices, int min_code_size);
-
 class GifWriter {
  public:
   // Opens the file (throws std::runtime_error naming it if it cannot).
   explicit GifWriter(std::string path);
+  ~GifWriter();
+  GifWriter(const GifWriter&) = delete;
+  GifWriter& operator=(const GifWriter&) = delete;
 
   // The first call writes the header (logical screen width x height, palette, loop forever);
   // every call appends one frame of opaque palette indices, width*height of them, row-major,
@@ -59,10 +57,11 @@ class GifWriter {
 
  private:
   void write_header();
-  void check(const char* what);
+  void check(int status, const char* what);
+  void close_file();
 
   std::string path_;
-  std::ofstream out_;
+  GifFileType* gif_ = nullptr;
   int width_ = 0;
   int height_ = 0;
   std::vector<std::uint8_t> previous_;

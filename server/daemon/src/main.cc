@@ -15,7 +15,7 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "svc/client/curve_keys.h"
+#include "svc/curve/keys.h"
 #include "svc/daemon/curve_auth.h"
 #include "svc/daemon/server_core.h"
 

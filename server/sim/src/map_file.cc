@@ -3,13 +3,11 @@
 // Every way a file can be wrong is a MapError that says where.
 #include <cstdint>
 #include <fstream>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "png_codec.h"
 #include "svc/sim/error.h"
 #include "svc/sim/map.h"
 
@@ -140,25 +138,12 @@ void check_png_header(std::string_view bytes) {
 
 Map parse_png(std::string_view bytes) {
   check_png_header(bytes);
-  const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
-  cv::Mat image;
-  try {
-    image = cv::imdecode(raw, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {
-    throw MapError(std::string("the PNG cannot be decoded: ") + e.what());
-  }
-  if (image.empty()) throw MapError("the PNG cannot be decoded (truncated or corrupt)");
-  if (image.rows > kMaxSide || image.cols > kMaxSide || image.rows < kMinSide ||
-      image.cols < kMinSide) {
-    throw MapError("a map must be " + std::to_string(kMinSide) + ".." + std::to_string(kMaxSide) +
-                   " pixels a side, this PNG is " + std::to_string(image.rows) + " x " +
-                   std::to_string(image.cols));
-  }
-  Map map(image.rows, image.cols, Cell::kWall);
-  for (int r = 0; r < image.rows; ++r) {
-    const auto* px = image.ptr<cv::Vec3b>(r);
-    for (int c = 0; c < image.cols; ++c) {
-      Cell cell = nearest_cell(px[c][2], px[c][1], px[c][0]);  // OpenCV is BGR
+  const Image image = decode_rgb_png(bytes);
+  Map map(image.height, image.width, Cell::kWall);
+  for (int r = 0; r < image.height; ++r) {
+    const std::uint8_t* px = image.rgb.data() + std::size_t(r) * image.width * 3;
+    for (int c = 0; c < image.width; ++c, px += 3) {
+      Cell cell = nearest_cell(px[0], px[1], px[2]);
       if (cell == Cell::kRobot) {
         if (map.start) throw MapError("a second red start pixel at " + where(r, c));
         map.start = Position{r, c};
@@ -222,18 +207,16 @@ std::string encode_map_text(const Map& map) {
 }
 
 std::string encode_map_png(const Map& map) {
-  cv::Mat image(map.height, map.width, CV_8UC3);
+  std::vector<std::uint8_t> rgb;
+  rgb.reserve(std::size_t(map.height) * map.width * 3);
   for (int r = 0; r < map.height; ++r) {
-    auto* px = image.ptr<cv::Vec3b>(r);
     for (int c = 0; c < map.width; ++c) {
       const Cell cell = map.start && map.start == Position{r, c} ? Cell::kRobot : map.at(r, c);
-      const Rgb rgb = cell_rgb(cell);
-      px[c] = cv::Vec3b(rgb.b, rgb.g, rgb.r);
+      const Rgb color = cell_rgb(cell);
+      rgb.insert(rgb.end(), {color.r, color.g, color.b});
     }
   }
-  std::vector<unsigned char> png;
-  cv::imencode(".png", image, png);
-  return std::string(png.begin(), png.end());
+  return encode_rgb_png(map.height, map.width, rgb.data());
 }
 
 }  // namespace svc::sim

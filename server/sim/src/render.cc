@@ -1,15 +1,30 @@
 #include "svc/sim/render.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include "png_codec.h"
 
 namespace svc::sim {
 namespace {
 
-void paint(cv::Mat& image, int row, int col, Cell cell) {
-  const Rgb rgb = cell_rgb(cell);
-  image.at<cv::Vec3b>(row, col) = cv::Vec3b(rgb.r, rgb.g, rgb.b);
+// A picture one pixel a cell, before scaling.
+struct Cells {
+  int height, width;
+  std::vector<Rgb> rgb;
+  Rgb& at(int r, int c) { return rgb[std::size_t(r) * width + c]; }
+  Rgb at(int r, int c) const { return rgb[std::size_t(r) * width + c]; }
+};
+
+// Nearest-neighbour scaling of `from` into the rectangle of `image` at column `x0`, `width`
+// wide and the image's height high: source pixel floor(y * from.height / height), in integers
+// so that every pixel of a cell is the same.
+void paste_scaled(const Cells& from, Image& image, int x0, int width) {
+  for (int y = 0; y < image.height; ++y) {
+    const int sy = static_cast<int>(std::int64_t(y) * from.height / image.height);
+    std::uint8_t* out = image.rgb.data() + (std::size_t(y) * image.width + x0) * 3;
+    for (int x = 0; x < width; ++x, out += 3) {
+      const Rgb rgb = from.at(sy, static_cast<int>(std::int64_t(x) * from.width / width));
+      out[0] = rgb.r, out[1] = rgb.g, out[2] = rgb.b;
+    }
+  }
 }
 
 }  // namespace
@@ -25,38 +40,32 @@ int render_width(const Config& config, const World& world) {
 Image render(const Config& config, const World& world) {
   const Position robot = world.robot();
   // One pixel a cell first, then scaled by nearest neighbour: cheap even for 1024^2 maps.
-  cv::Mat cells(world.height(), world.width(), CV_8UC3);
+  Cells cells{world.height(), world.width(), {}};
+  cells.rgb.resize(std::size_t(cells.height) * cells.width);
   for (int r = 0; r < world.height(); ++r)
-    for (int c = 0; c < world.width(); ++c) paint(cells, r, c, world.cell(r, c));
-  paint(cells, robot.row, robot.col, Cell::kRobot);
+    for (int c = 0; c < world.width(); ++c) cells.at(r, c) = cell_rgb(world.cell(r, c));
+  cells.at(robot.row, robot.col) = cell_rgb(Cell::kRobot);
 
   const int side = config.view_side();
-  cv::Mat view(side, side, CV_8UC3);
+  Cells view{side, side, {}};
+  view.rgb.resize(std::size_t(side) * side);
   for (int y = 0; y < side; ++y)
     for (int x = 0; x < side; ++x)
-      paint(view, y, x,
-            world.cell(robot.row + y - config.view_radius, robot.col + x - config.view_radius));
-  paint(view, config.view_radius, config.view_radius, Cell::kRobot);
+      view.at(y, x) = cell_rgb(
+          world.cell(robot.row + y - config.view_radius, robot.col + x - config.view_radius));
+  view.at(config.view_radius, config.view_radius) = cell_rgb(Cell::kRobot);
 
   const int height = render_height(config, world);
   const int world_width = world.width() * config.cell_px;
   Image image{height, render_width(config, world), {}};
   image.rgb.resize(std::size_t(image.height) * image.width * 3);
-  cv::Mat canvas(image.height, image.width, CV_8UC3, image.rgb.data());
-  cv::Mat left = canvas(cv::Rect(0, 0, world_width, height));
-  cv::Mat right = canvas(cv::Rect(world_width, 0, height, height));
-  cv::resize(cells, left, left.size(), 0, 0, cv::INTER_NEAREST);
-  cv::resize(view, right, right.size(), 0, 0, cv::INTER_NEAREST);
+  paste_scaled(cells, image, 0, world_width);
+  paste_scaled(view, image, world_width, height);
   return image;
 }
 
 std::string encode_png(const Image& image) {
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<unsigned char> png;
-  cv::imencode(".png", bgr, png);
-  return std::string(png.begin(), png.end());
+  return encode_rgb_png(image.height, image.width, image.rgb.data());
 }
 
 }  // namespace svc::sim

@@ -19,15 +19,6 @@ std::string_view to_string(Autoreset m) {
   return "?";
 }
 
-Autoreset parse_autoreset(std::string_view s) {
-  if (s == "next_step") return Autoreset::kNextStep;
-  if (s == "same_step") return Autoreset::kSameStep;
-  if (s == "disabled") return Autoreset::kDisabled;
-  throw Error(Error::Kind::kInvalidArgument, "autoreset",
-              "unknown autoreset mode '" + std::string(s) +
-                  "' (expected next_step, same_step or disabled)");
-}
-
 VectorEnv::VectorEnv(const Config& config, int num_copies, std::uint64_t seed, Autoreset autoreset)
     : seed_(seed), autoreset_(autoreset) {
   if (num_copies < 1) {

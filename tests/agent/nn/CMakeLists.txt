@@ -13,7 +13,6 @@ target_compile_definitions(svc_nn_f64 PUBLIC SVC_NN_SCALAR=double)
 target_link_libraries(svc_nn_f64 PUBLIC Eigen3::Eigen svc_agent_arch PRIVATE svc_warnings)
 
 add_executable(svc_nn_tests
-  main.cc
   rng_test.cc
   layer_gradient_test.cc
   loss_test.cc
@@ -21,5 +20,5 @@ add_executable(svc_nn_tests
   optimizer_test.cc
   checkpoint_test.cc
 )
-target_link_libraries(svc_nn_tests PRIVATE svc_nn_f64 Catch2::Catch2 svc_warnings)
+target_link_libraries(svc_nn_tests PRIVATE svc_nn_f64 Catch2::Catch2WithMain svc_warnings)
 catch_discover_tests(svc_nn_tests TEST_PREFIX "nn: ")

@@ -11,12 +11,12 @@ if(NOT SVC_SYSTEM_PYTHON)
   return()
 endif()
 
-add_executable(svc_record_tests main.cc record_test_util.cc gif_test.cc video_test.cc
+add_executable(svc_record_tests record_test_util.cc gif_test.cc video_test.cc
   errors_test.cc)
 target_compile_definitions(svc_record_tests PRIVATE
   SVC_RECORD_PYTHON="${SVC_SYSTEM_PYTHON}"
   SVC_RECORD_CHECK_GIF="${CMAKE_CURRENT_SOURCE_DIR}/check_gif.py")
 target_include_directories(svc_record_tests PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(svc_record_tests PRIVATE svc_record ${OpenCV_LIBS} Catch2::Catch2
+target_link_libraries(svc_record_tests PRIVATE svc_record ${OpenCV_LIBS} Catch2::Catch2WithMain
   svc_warnings)
 catch_discover_tests(svc_record_tests TEST_PREFIX "record: ")

@@ -1,4 +1,5 @@
-// The video formats: written through OpenCV's VideoWriter, read back with VideoCapture.
+// The video formats: written through OpenCV's VideoWriter, read back with VideoCapture; and
+// the caption band below frames, which reads back the same way.
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -36,6 +37,17 @@ std::vector<cv::Mat> read_all(const std::string& path) {
   std::vector<cv::Mat> frames;
   for (cv::Mat f; capture.read(f);) frames.push_back(f.clone());
   return frames;
+}
+
+// Pixels of the rows [top, bottom) brighter than 200 in every channel.
+int bright_pixels(const cv::Mat& bgr, int top, int bottom) {
+  int n = 0;
+  for (int y = top; y < bottom; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      n += p[0] > 200 && p[1] > 200 && p[2] > 200;
+    }
+  return n;
 }
 
 }  // namespace
@@ -109,6 +121,46 @@ TEST_CASE("MP4: written if this OpenCV has an MPEG-4 writer or else a clear erro
   REQUIRE(frames.size() == 12);
   CHECK(frames[0].cols == 160);
   CHECK(near(frames[11], 88, 40, kBlue));
+}
+
+TEST_CASE("captions: every frame gets a band below it with its own caption") {
+  TempDir dir;
+  const std::string path = dir.file("captioned.avi");
+  RecorderOptions options;
+  options.captions = true;
+  EpisodeRecorder recorder(path, options);
+  const Frame picture(96, 320, kRed);
+  recorder.add_frame(picture.height, picture.width, picture.rgb, "a2c  step 0  return 0.0");
+  recorder.add_frame(picture.height, picture.width, picture.rgb,
+                     "a2c  step 17  dirt cleaned 12/80 (15.0%)  return 9.4");
+  recorder.add_frame(picture.height, picture.width, picture.rgb, "");
+  CHECK(recorder.output_height() == 96 + kCaptionHeight);
+  CHECK(recorder.output_width() == 320);
+  recorder.finish();
+
+  const std::vector<cv::Mat> frames = read_all(path);
+  REQUIRE(frames.size() == 3);
+  for (const cv::Mat& f : frames) {
+    REQUIRE(f.rows == 96 + kCaptionHeight);
+    const cv::Vec3b inside = f.at<cv::Vec3b>(48, 160);  // the picture is untouched: red
+    CHECK(inside[2] > 200);
+    CHECK(inside[1] < 60);
+  }
+  const int short_text = bright_pixels(frames[0], 96, frames[0].rows);
+  const int long_text = bright_pixels(frames[1], 96, frames[1].rows);
+  CHECK(short_text > 20);                                    // text is drawn in the band
+  CHECK(long_text > short_text);                             // and it is each frame's own
+  CHECK(bright_pixels(frames[2], 96, frames[2].rows) == 0);  // an empty caption: a black band
+  CHECK(bright_pixels(frames[0], 0, 96) == 0);               // nothing white over the red picture
+}
+
+TEST_CASE("captions: a caption without the captions option is refused") {
+  TempDir dir;
+  EpisodeRecorder recorder(dir.file("plain.gif"));
+  const Frame picture(16, 16, kWhite);
+  CHECK_THROWS_AS(recorder.add_frame(16, 16, picture.rgb, "step 1"), std::invalid_argument);
+  recorder.add_frame(16, 16, picture.rgb);
+  CHECK(recorder.output_height() == 16);
 }
 
 }  // namespace svc::record::test

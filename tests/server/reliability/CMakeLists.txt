@@ -13,7 +13,7 @@ add_test(NAME "reliability: load 64 clients x 300 steps"
 
 add_executable(fault_tests fault_test.cc)
 target_link_libraries(fault_tests PRIVATE svc_server_process svc_client svc_proto cppzmq
-                                          Catch2::Catch2 Threads::Threads svc_warnings)
+                                          Catch2::Catch2WithMain Threads::Threads svc_warnings)
 target_compile_definitions(fault_tests PRIVATE SVC_SERVER_BINARY="$<TARGET_FILE:svc-server>")
 add_dependencies(fault_tests svc-server)
 catch_discover_tests(fault_tests TEST_PREFIX "reliability: ")

@@ -1,7 +1,6 @@
 // Faults: a client killed mid-episode, the server killed and restarted, a client that never
 // reads its replies, oversized and truncated messages. Each against a real svc-server over
 // loopback, with the server's resident memory read from /proc.
-#define CATCH_CONFIG_MAIN
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,6 +1,5 @@
 // CurveZMQ: only clients whose key the server lists get in, refusals are logged, key files
 // are checked, and without being told otherwise the server listens on loopback only.
-#define CATCH_CONFIG_MAIN
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,7 +14,7 @@
 
 #include "eventually.h"
 #include "svc/client/client.h"
-#include "svc/client/curve_keys.h"
+#include "svc/curve/keys.h"
 
 using namespace std::chrono_literals;
 using svc::testing::eventually;

@@ -1,5 +1,4 @@
 add_executable(sim_tests
-  main.cc
   config_test.cc
   world_test.cc
   sensor_test.cc
@@ -10,6 +9,6 @@ add_executable(sim_tests
   vector_env_test.cc
   render_test.cc
 )
-target_link_libraries(sim_tests PRIVATE svc_sim svc_warnings Catch2::Catch2)
+target_link_libraries(sim_tests PRIVATE svc_sim svc_warnings Catch2::Catch2WithMain)
 target_compile_definitions(sim_tests PRIVATE SVC_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")
 catch_discover_tests(sim_tests TEST_PREFIX "sim: ")

@@ -18,7 +18,6 @@ namespace svc::sim {
 
 enum class Autoreset { kNextStep, kSameStep, kDisabled };
 std::string_view to_string(Autoreset m);
-Autoreset parse_autoreset(std::string_view s);  // throws Error(kInvalidArgument, "autoreset")
 
 class VectorEnv {
  public:

@@ -30,8 +30,8 @@ class BuildTreeTest(unittest.TestCase):
         self.assertTrue(result.stdout.strip().startswith(PYTHON_DIR), result.stdout)
 
     def test_every_source_module_is_in_the_build_tree(self) -> None:
-        source = os.path.join(os.path.dirname(__file__), "..", "..", "client_examples",
-                              "python", "svc_client")
+        source = os.path.join(os.path.dirname(__file__), "..", "..", "..", "client", "python",
+                              "svc_client")
         wanted = {f for f in os.listdir(source) if f.endswith(".py")}
         built = set(os.listdir(os.path.join(PYTHON_DIR, "svc_client")))
         self.assertLessEqual(wanted, built)

@@ -6,7 +6,9 @@
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
 Needs Debian's python3-zmq, python3-protobuf and python3-numpy, and the generated
-``svc.v1.svc_pb2`` that the build writes beside this package into ``<build>/python``.
+``svc.v1.svc_pb2`` beside this package: ``pip install --no-build-isolation ./client/python``
+generates it, and so does the CMake build, into ``<build>/python``. With gymnasium
+installed, importing this package registers ``"svc/SmartVacuum-v1"`` (``ENV_ID``).
 """
 
 import importlib as _importlib
@@ -29,18 +31,22 @@ from .errors import (FailedPreconditionError, InternalError, InvalidArgumentErro
                      NotFoundError, PermissionDeniedError, ProtocolError, ProtocolVersionError,
                      ResetNeeded, ResourceExhaustedError, SvcError, SvcTimeout,
                      UnauthenticatedError, UnimplementedError)
+from .registration import ENV_ID
+from .registration import register as _register
 from .spaces import HAVE_GYMNASIUM
 from .transport import DEFAULT_ADDRESS, Connection
 from .vector_env import SvcVectorEnv
 
 __version__ = "0.1.0"
 
+_register()
+
 #: Action numbers, SPEC.md's order.
 UP, LEFT, RIGHT, DOWN, STOP = range(5)
 
 __all__ = [
     "SvcEnv", "SvcVectorEnv", "Connection", "CurveKeys", "DEFAULT_ADDRESS", "PROTOCOL_VERSION", "INFO_KEYS",
-    "HAVE_GYMNASIUM", "config_fields", "SvcError", "SvcTimeout", "InvalidArgumentError",
+    "HAVE_GYMNASIUM", "ENV_ID", "config_fields", "SvcError", "SvcTimeout", "InvalidArgumentError",
     "NotFoundError", "PermissionDeniedError", "ResourceExhaustedError",
     "FailedPreconditionError", "UnimplementedError", "InternalError", "UnauthenticatedError",
     "ProtocolError", "ProtocolVersionError", "ResetNeeded", "UP", "LEFT", "RIGHT", "DOWN",

@@ -1,4 +1,4 @@
-#include "svc/client/curve_keys.h"
+#include "svc/curve/keys.h"
 
 #include <sys/stat.h>
 #include <zmq.h>

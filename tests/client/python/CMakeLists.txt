@@ -4,11 +4,7 @@
 # port and stops it after.
 find_program(SVC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT SVC_SYSTEM_PYTHON)
-  message(STATUS "tests/python: /usr/bin/python3 not found, Python client tests skipped")
-  return()
-endif()
-if(NOT TARGET svc_client_python)
-  message(STATUS "tests/python: the Python client is not built (SVC_BUILD_CLIENT=OFF), skipped")
+  message(STATUS "tests/client/python: /usr/bin/python3 not found, Python client tests skipped")
   return()
 endif()
 
@@ -34,10 +30,23 @@ foreach(module test_package test_transport test_spaces test_config test_curve)
   svc_python_test(${module})
 endforeach()
 
-if(TARGET svc-server)
-  foreach(module test_env test_vector_env test_faults test_random_agent test_curve_server)
-    svc_python_test(${module} "SVC_SERVER=$<TARGET_FILE:svc-server>")
-  endforeach()
-else()
-  message(STATUS "tests/python: no svc-server target, server tests skipped")
+if(NOT TARGET svc-server)
+  message(STATUS "tests/client/python: no svc-server target, server tests skipped")
+  return()
 endif()
+set(SVC_SERVER_ENV "SVC_SERVER=$<TARGET_FILE:svc-server>")
+foreach(module test_env test_vector_env test_faults test_random_agent test_curve_server test_install)
+  svc_python_test(${module} ${SVC_SERVER_ENV})
+endforeach()
+
+# Gymnasium is not a Debian package: the vendored copy beside the checkout, when it is there
+# (test_gymnasium skips with a clear message when it is not).
+set(SVC_GYMNASIUM_DIR ${PROJECT_SOURCE_DIR}/../shared/vendor/gymnasium-1.3.0)
+cmake_path(NORMAL_PATH SVC_GYMNASIUM_DIR)
+add_test(NAME python.test_gymnasium
+  COMMAND ${SVC_SYSTEM_PYTHON} -B -m unittest -v test_gymnasium
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(python.test_gymnasium PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${SVC_PYTHON_DIR}:${CMAKE_CURRENT_SOURCE_DIR}:${SVC_GYMNASIUM_DIR};PYTHONDONTWRITEBYTECODE=1;${SVC_SERVER_ENV}"
+  LABELS python
+  TIMEOUT 120)

@@ -136,6 +136,30 @@ class ServerProcess:
         self.process.send_signal(signal.SIGCONT)
 
 
+class ModuleServer:
+    """One svc-server for a whole test module:
+
+        SERVER = ModuleServer()
+        setUpModule, tearDownModule = SERVER.start, SERVER.stop
+    """
+
+    def __init__(self) -> None:
+        self.process: Optional[ServerProcess] = None
+
+    def start(self) -> None:
+        self.process = ServerProcess().start()
+
+    def stop(self) -> None:
+        if self.process is not None:
+            self.process.close()
+            self.process = None
+
+    @property
+    def address(self) -> str:
+        assert self.process is not None, "the module's server is not started"
+        return self.process.address
+
+
 class FakePeer:
     """A ROUTER on a free port answering each request with ``handler(request)``.
 

@@ -13,7 +13,7 @@ from svc_testing import ServerProcess, dead_address
 
 SERVER: Optional[ServerProcess] = None
 AGENT = os.environ.get("SVC_RANDOM_AGENT", os.path.join(
-    os.path.dirname(__file__), "..", "..", "client_examples", "python", "random_agent.py"))
+    os.path.dirname(__file__), "..", "..", "..", "client_examples", "python", "random_agent.py"))
 
 
 def setUpModule() -> None:
