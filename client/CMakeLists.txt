@@ -6,6 +6,7 @@ add_library(svc_client STATIC
   src/client.cc
   src/batch_decode.cc
   src/config_field.cc
+  src/metrics.cc
   src/vector_env.cc
 )
 add_library(svc::client ALIAS svc_client)
@@ -13,7 +14,7 @@ target_include_directories(svc_client PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(svc_client
-  PUBLIC svc_proto
+  PUBLIC svc_proto svc_vocabulary
   PRIVATE cppzmq $<BUILD_INTERFACE:svc_warnings>)
 set_target_properties(svc_client PROPERTIES EXPORT_NAME client POSITION_INDEPENDENT_CODE ON)
 

@@ -32,3 +32,26 @@ install(TARGETS svc_proto EXPORT svc_clientTargets
 install(FILES ${SVC_PROTO_GEN_DIR}/svc/v1/svc.pb.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/svc/v1
   COMPONENT client)
 install(FILES svc/v1/svc.proto DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/svc/v1 COMPONENT client)
+
+# svc/v1/vocabulary.h: the metrics and cell kinds as X-macros, generated from svc.proto's
+# descriptors, for code that must not depend on protobuf (the simulator) or wants them at
+# compile time (the server's and client's batch columns, the client's Info).
+add_executable(svc_vocabulary_gen vocabulary/vocabulary_gen.cc)
+target_link_libraries(svc_vocabulary_gen PRIVATE svc_proto svc_warnings)
+set(SVC_VOCABULARY_DIR ${CMAKE_CURRENT_BINARY_DIR}/vocabulary)
+set(SVC_VOCABULARY_H ${SVC_VOCABULARY_DIR}/svc/v1/vocabulary.h)
+file(MAKE_DIRECTORY ${SVC_VOCABULARY_DIR}/svc/v1)
+add_custom_command(OUTPUT ${SVC_VOCABULARY_H}
+  COMMAND svc_vocabulary_gen ${SVC_VOCABULARY_H}
+  DEPENDS svc_vocabulary_gen
+  COMMENT "Generating svc/v1/vocabulary.h from svc.proto's descriptors"
+  VERBATIM)
+add_custom_target(svc_vocabulary_h DEPENDS ${SVC_VOCABULARY_H})
+add_library(svc_vocabulary INTERFACE)
+target_include_directories(svc_vocabulary INTERFACE
+  $<BUILD_INTERFACE:${SVC_VOCABULARY_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+add_dependencies(svc_vocabulary svc_vocabulary_h)
+set_target_properties(svc_vocabulary PROPERTIES EXPORT_NAME vocabulary)
+install(TARGETS svc_vocabulary EXPORT svc_clientTargets COMPONENT client)
+install(FILES ${SVC_VOCABULARY_H} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/svc/v1 COMPONENT client)

@@ -23,24 +23,15 @@ void expect_size(const Column& column, std::size_t n, const char* name) {
 }
 
 void decode_infos(const v1::Infos& in, std::size_t n, std::vector<Info>& out) {
-  expect_size(in.cleaned(), n, "infos.cleaned");
-  expect_size(in.dirt_left(), n, "infos.dirt_left");
-  expect_size(in.initial_dirt(), n, "infos.initial_dirt");
-  expect_size(in.steps(), n, "infos.steps");
-  expect_size(in.dirt_cleaned(), n, "infos.dirt_cleaned");
-  expect_size(in.efficiency(), n, "infos.efficiency");
-  expect_size(in.wasted_moves(), n, "infos.wasted_moves");
-  expect_size(in.heavy_entries(), n, "infos.heavy_entries");
-  expect_size(in.collisions(), n, "infos.collisions");
-  expect_size(in.coverage(), n, "infos.coverage");
-  expect_size(in.episode_return(), n, "infos.episode_return");
+#define SVC_CLIENT_EXPECT_METRIC(field, spec_name, type) \
+  expect_size(in.field(), n, "infos." #field);
+  SVC_V1_METRICS(SVC_CLIENT_EXPECT_METRIC)
+#undef SVC_CLIENT_EXPECT_METRIC
   out.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int k = static_cast<int>(i);
-    out[i] = Info{in.cleaned(k),      in.dirt_left(k),  in.initial_dirt(k),  in.steps(k),
-                  in.dirt_cleaned(k), in.efficiency(k), in.wasted_moves(k),  in.heavy_entries(k),
-                  in.collisions(k),   in.coverage(k),   in.episode_return(k)};
-  }
+#define SVC_CLIENT_COPY_METRIC(field, spec_name, type) \
+  for (std::size_t i = 0; i < n; ++i) out[i].field = in.field(static_cast<int>(i));
+  SVC_V1_METRICS(SVC_CLIENT_COPY_METRIC)
+#undef SVC_CLIENT_COPY_METRIC
 }
 
 }  // namespace

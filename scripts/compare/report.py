@@ -6,31 +6,35 @@ import math
 
 from .stats import mean_ci95
 
-# SPEC.md's episode metrics, as `svc-agent eval --csv` names its columns.
-EPISODE_METRICS = [
-    "cleaned", "dirt_left", "initial_dirt", "steps", "dirt_cleaned", "efficiency",
-    "wasted_moves", "heavy_entries", "collisions", "coverage", "return",
-]
+# SPEC.md's episode metrics are whatever columns `svc-agent eval --csv` writes after `agent`
+# and `seed`: svc-agent takes them from svc.proto, so a new metric needs no change here.
+ID_COLUMNS = ("agent", "seed")
 # The summary's columns, in the paper's order of importance: what it earned, how much of the
 # dirt it cleaned, with how many steps, and what it wasted on the way.
 SUMMARY_METRICS = [
     "return", "dirt_cleaned", "efficiency", "wasted_moves", "heavy_entries", "collisions",
     "coverage", "steps",
 ]
-COMPARE_COLUMNS = ["agent", "episode", "seed"] + EPISODE_METRICS
 
 
 class ReportError(Exception):
     """An input table that cannot be used, said so that the user knows which and why."""
 
 
+def episode_metrics(rows):
+    """The metric columns of rows from read_eval_csv, in the CSV's order."""
+    return [c for c in rows[0] if c not in ("agent", "episode", "seed")] if rows else []
+
+
 def read_eval_csv(path, agent):
-    """The rows of one `svc-agent eval --csv` file as dicts of floats (agent and seed kept)."""
+    """The rows of one `svc-agent eval --csv` file as dicts of floats (agent and seed kept):
+    every column but agent and seed is a metric, and the summary's must be among them."""
     try:
         with open(path, newline="") as f:
             reader = csv.DictReader(f)
             columns = [c.strip() for c in (reader.fieldnames or [])]
-            missing = [m for m in EPISODE_METRICS if m not in columns]
+            metrics = [c for c in columns if c not in ID_COLUMNS]
+            missing = [m for m in SUMMARY_METRICS if m not in columns]
             if missing:
                 raise ReportError(f"{path}: no column {', '.join(missing)} "
                                   f"(columns: {', '.join(columns) or 'none'})")
@@ -38,7 +42,7 @@ def read_eval_csv(path, agent):
             for i, raw in enumerate(reader):
                 raw = {(k or "").strip(): (v or "").strip() for k, v in raw.items()}
                 row = {"agent": agent, "episode": i, "seed": raw.get("seed", "")}
-                for m in EPISODE_METRICS:
+                for m in metrics:
                     try:
                         row[m] = float(raw[m])
                     except ValueError:
@@ -58,11 +62,19 @@ def _number(x):
 
 
 def write_compare_csv(rows, path):
+    """compare.csv: agent, episode, seed and every metric; all agents' files must have the
+    same metrics (they come from the same svc-agent)."""
+    columns = ["agent", "episode", "seed"] + episode_metrics(rows)
+    for r in rows:
+        if set(r) != set(columns):
+            raise ReportError(f"the episodes of {r['agent']} have the columns "
+                              f"{', '.join(sorted(r))}, those of {rows[0]['agent']} "
+                              f"{', '.join(sorted(rows[0]))}")
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(COMPARE_COLUMNS)
+        w.writerow(columns)
         for r in rows:
-            w.writerow([_number(r[c]) for c in COMPARE_COLUMNS])
+            w.writerow([_number(r[c]) for c in columns])
 
 
 def summarize(rows, agents):

@@ -18,6 +18,8 @@ add_library(svc_sim STATIC
 )
 add_library(svc::sim ALIAS svc_sim)
 target_include_directories(svc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The cell kinds' numbers, names and colours: generated from svc.proto, no protobuf linked.
+target_link_libraries(svc_sim PUBLIC svc_vocabulary)
 # By path, not PNG::PNG: an imported target is not seen from the consumers' folders, where a
 # static library's dependencies are linked.
 target_link_libraries(svc_sim PRIVATE svc_warnings ${PNG_LIBRARIES})

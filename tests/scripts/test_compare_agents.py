@@ -22,10 +22,13 @@ from check_outputs import check_outputs  # noqa: E402
 from compare import plots, report, stats  # noqa: E402
 
 AGENTS = ["random", "greedy", "reinforce", "svc-a2c", "a2c"]
+# The metrics of the synthetic episodes, as svc-agent eval --csv writes them.
+METRICS = ["cleaned", "dirt_left", "initial_dirt", "steps", "dirt_cleaned", "efficiency",
+           "wasted_moves", "heavy_entries", "collisions", "coverage", "return"]
 
 
 def write_eval_csv(path, agent, n, seed0=100, columns=None):
-    columns = columns or ["agent", "seed"] + report.EPISODE_METRICS
+    columns = columns or ["agent", "seed"] + METRICS
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(columns)
@@ -85,10 +88,10 @@ class Tables(unittest.TestCase):
 
     def test_a_bad_eval_csv_is_a_clear_error(self):
         write_eval_csv(self.path("short.csv"), "a2c", 3, columns=["agent", "seed", "steps"])
-        with self.assertRaisesRegex(report.ReportError, "no column cleaned"):
+        with self.assertRaisesRegex(report.ReportError, "no column return"):
             report.read_eval_csv(self.path("short.csv"), "a2c")
         with open(self.path("text.csv"), "w") as f:
-            f.write(",".join(report.EPISODE_METRICS) + "\n" + ",".join(["x"] * 11) + "\n")
+            f.write(",".join(METRICS) + "\n" + ",".join(["x"] * 11) + "\n")
         with self.assertRaisesRegex(report.ReportError, "row 1: cleaned is 'x'"):
             report.read_eval_csv(self.path("text.csv"), "a2c")
         with self.assertRaisesRegex(report.ReportError, "cannot read"):

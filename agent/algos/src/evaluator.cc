@@ -47,26 +47,4 @@ std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int epis
   return results;
 }
 
-const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> names = {
-      "cleaned",      "dirt_left",     "initial_dirt", "steps",    "dirt_cleaned", "efficiency",
-      "wasted_moves", "heavy_entries", "collisions",   "coverage", "return"};
-  return names;
-}
-
-double metric(const Info& i, const std::string& name) {
-  if (name == "cleaned") return i.cleaned;
-  if (name == "dirt_left") return i.dirt_left;
-  if (name == "initial_dirt") return i.initial_dirt;
-  if (name == "steps") return i.steps;
-  if (name == "dirt_cleaned") return i.dirt_cleaned;
-  if (name == "efficiency") return i.efficiency;
-  if (name == "wasted_moves") return i.wasted_moves;
-  if (name == "heavy_entries") return i.heavy_entries;
-  if (name == "collisions") return i.collisions;
-  if (name == "coverage") return i.coverage;
-  if (name == "return") return i.episode_return;
-  throw std::invalid_argument("unknown metric " + name);
-}
-
 }  // namespace svc::agent

@@ -3,33 +3,40 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "svc/v1/vocabulary.h"
+
 struct GifFileType;
 
 namespace svc::record::detail {
 
-// The global palette: SPEC.md's six render colours first, then a grey for anything else
-// (foreign pixels land on the nearest of the seven), then the transparent index. 8 = the
-// smallest GIF table that holds these, and 3-bit indices keep the LZW codes short.
-inline constexpr int kPaletteBits = 3;
-// Index 7 is never a pixel's colour: in frames after the first it marks "as before", so the
-// unchanged parts of the changed rectangle become long runs of one index, which LZW packs well.
-inline constexpr std::uint8_t kTransparentIndex = 7;
-inline constexpr int kOpaqueColours = 7;
-inline constexpr std::array<std::array<std::uint8_t, 3>, 8> kPalette = {{
-    {0, 0, 0},        // black: walls
-    {0, 0, 255},      // blue
-    {0, 255, 0},      // green
-    {255, 255, 255},  // white
-    {255, 255, 0},    // yellow
-    {255, 0, 0},      // red: the robot
-    {128, 128, 128},  // grey
-    {0, 0, 0},        // transparent (kTransparentIndex); its colour is never shown
-}};
+#define SVC_RECORD_COUNT_CELL(constant, name, number, r, g, b, gray) +1
+
+// The global palette: the render colours of svc.proto's cell kinds first, then a grey for
+// anything else (foreign pixels land on the nearest of these), then the transparent index.
+// The smallest GIF table that holds them: 8 entries for today's six cell kinds, and 3-bit
+// indices keep the LZW codes short.
+#define SVC_RECORD_CELL_COLOUR(constant, name, number, r, g, b, gray) {r, g, b},
+inline constexpr std::array<std::array<std::uint8_t, 3>, 0 SVC_V1_CELLS(SVC_RECORD_COUNT_CELL)>
+    kCellColours = {{SVC_V1_CELLS(SVC_RECORD_CELL_COLOUR)}};
+#undef SVC_RECORD_CELL_COLOUR
+inline constexpr int kOpaqueColours = int(kCellColours.size()) + 1;
+inline constexpr int kPaletteBits = std::bit_width(unsigned(kOpaqueColours));
+// The last index is never a pixel's colour: in frames after the first it marks "as before",
+// so the unchanged parts of the changed rectangle become long runs of one index, which LZW
+// packs well.
+inline constexpr std::uint8_t kTransparentIndex = (1 << kPaletteBits) - 1;
+inline constexpr std::array<std::array<std::uint8_t, 3>, (1 << kPaletteBits)> kPalette = [] {
+  std::array<std::array<std::uint8_t, 3>, (1 << kPaletteBits)> palette{};  // unused: black
+  for (std::size_t i = 0; i < kCellColours.size(); ++i) palette[i] = kCellColours[i];
+  palette[kCellColours.size()] = {128, 128, 128};
+  return palette;
+}();
 
 // The opaque palette index nearest to (r, g, b) in RGB distance; ties go to the lower index.
 std::uint8_t nearest_palette_index(std::uint8_t r, std::uint8_t g, std::uint8_t b);

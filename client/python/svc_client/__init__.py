@@ -23,7 +23,6 @@ except ImportError as _exc:  # pragma: no cover - depends on the interpreter
         "python3-numpy' (a pyenv or venv python3 does not see Debian's packages)") from _exc
 
 from ._proto import PROTOCOL_VERSION
-from .batch import INFO_KEYS
 from .config import config_fields
 from .curve import CurveKeys
 from .env import SvcEnv
@@ -36,6 +35,7 @@ from .registration import register as _register
 from .spaces import HAVE_GYMNASIUM
 from .transport import DEFAULT_ADDRESS, Connection
 from .vector_env import SvcVectorEnv
+from .vocabulary import CELL_KINDS, INFO_KEYS, METRICS, CellKind, Metric
 
 __version__ = "0.1.0"
 
@@ -46,6 +46,7 @@ UP, LEFT, RIGHT, DOWN, STOP = range(5)
 
 __all__ = [
     "SvcEnv", "SvcVectorEnv", "Connection", "CurveKeys", "DEFAULT_ADDRESS", "PROTOCOL_VERSION", "INFO_KEYS",
+    "METRICS", "Metric", "CELL_KINDS", "CellKind",
     "HAVE_GYMNASIUM", "ENV_ID", "config_fields", "SvcError", "SvcTimeout", "InvalidArgumentError",
     "NotFoundError", "PermissionDeniedError", "ResourceExhaustedError",
     "FailedPreconditionError", "UnimplementedError", "InternalError", "UnauthenticatedError",

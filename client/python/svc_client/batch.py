@@ -3,8 +3,8 @@
 The wire format is structure-of-arrays so that decoding costs the same for 1 or 1024
 copies: the observations are one byte string, viewed here with ``numpy.frombuffer`` (no
 copy, hence read-only arrays), and each metric is one packed repeated field, turned into
-one array. Metric names are SPEC.md's; the proto's ``episode_return`` is ``"return"``
-(a Python keyword could not be a proto field name).
+one array. The metrics and their names come from svc.proto's descriptors (``vocabulary``):
+the proto's ``episode_return`` is SPEC.md's ``"return"``.
 """
 
 from __future__ import annotations
@@ -14,30 +14,17 @@ from typing import Any, Dict, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["INFO_KEYS", "DecodedBatch", "decode_batch", "infos_arrays", "info_at"]
+from .vocabulary import INFO_KEYS, METRICS
 
-#: SPEC.md's metric names, in its order, with the proto field each comes from.
-_INFO_FIELDS: Tuple[Tuple[str, str, Any], ...] = (
-    ("cleaned", "cleaned", np.uint32),
-    ("dirt_left", "dirt_left", np.uint32),
-    ("initial_dirt", "initial_dirt", np.uint32),
-    ("steps", "steps", np.uint32),
-    ("dirt_cleaned", "dirt_cleaned", np.float64),
-    ("efficiency", "efficiency", np.float64),
-    ("wasted_moves", "wasted_moves", np.uint32),
-    ("heavy_entries", "heavy_entries", np.uint32),
-    ("collisions", "collisions", np.uint32),
-    ("coverage", "coverage", np.float64),
-    ("return", "episode_return", np.float64),
-)
-INFO_KEYS: Tuple[str, ...] = tuple(name for name, _, _ in _INFO_FIELDS)
+__all__ = ["INFO_KEYS", "DecodedBatch", "decode_batch", "infos_arrays", "info_at"]
 
 
 def infos_arrays(infos: Any, count: int) -> Dict[str, np.ndarray]:
     """One array of ``count`` entries per metric (missing entries read as 0)."""
     out: Dict[str, np.ndarray] = {}
-    for name, proto_name, dtype in _INFO_FIELDS:
-        values = getattr(infos, proto_name)
+    for metric in METRICS:
+        name, dtype = metric.name, metric.dtype
+        values = getattr(infos, metric.field)
         array = np.zeros(count, dtype=dtype)
         n = min(len(values), count)
         if n:

@@ -1,6 +1,7 @@
 #include "svc/daemon/batch_encoder.h"
 
 #include <cstring>
+#include <functional>
 
 namespace svc::daemon {
 namespace {
@@ -13,27 +14,22 @@ T* sized(google::protobuf::RepeatedField<T>* field, int n) {
 
 }  // namespace
 
+// Every metric of svc.proto from the EpisodeStats member of the same name, a counter or a
+// method computing it: a metric the simulator does not provide is a compile error here.
 void InfoColumns::put(const sim::EpisodeStats& s, int at) const {
-  cleaned[at] = s.cleaned;
-  dirt_left[at] = s.dirt_left;
-  initial_dirt[at] = s.initial_dirt;
-  steps[at] = s.steps;
-  dirt_cleaned[at] = s.dirt_cleaned();
-  efficiency[at] = s.efficiency();
-  wasted_moves[at] = s.wasted_moves;
-  heavy_entries[at] = s.heavy_entries;
-  collisions[at] = s.collisions;
-  coverage[at] = s.coverage();
-  episode_return[at] = s.episode_return;
+#define SVC_DAEMON_PUT_METRIC(field, spec_name, type) \
+  field[at] = static_cast<type>(std::invoke(&sim::EpisodeStats::field, s));
+  SVC_V1_METRICS(SVC_DAEMON_PUT_METRIC)
+#undef SVC_DAEMON_PUT_METRIC
 }
 
 InfoColumns size_infos(int n, v1::Infos* infos) {
-  return {sized(infos->mutable_cleaned(), n),       sized(infos->mutable_dirt_left(), n),
-          sized(infos->mutable_initial_dirt(), n),  sized(infos->mutable_steps(), n),
-          sized(infos->mutable_dirt_cleaned(), n),  sized(infos->mutable_efficiency(), n),
-          sized(infos->mutable_wasted_moves(), n),  sized(infos->mutable_heavy_entries(), n),
-          sized(infos->mutable_collisions(), n),    sized(infos->mutable_coverage(), n),
-          sized(infos->mutable_episode_return(), n)};
+  InfoColumns columns{};
+#define SVC_DAEMON_SIZE_METRIC(field, spec_name, type) \
+  columns.field = sized(infos->mutable_##field(), n);
+  SVC_V1_METRICS(SVC_DAEMON_SIZE_METRIC)
+#undef SVC_DAEMON_SIZE_METRIC
+  return columns;
 }
 
 BatchColumns prepare_batch(const sim::VectorEnv& env, v1::Batch* out) {

@@ -1,161 +1,153 @@
 #include "svc/daemon/env_config.h"
 
+#include <cctype>
+#include <charconv>
 #include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "svc/daemon/request_error.h"
 #include "svc/sim/action.h"
+#include "svc/sim/error.h"
 
 namespace svc::daemon {
 namespace {
 
-// uint32 on the wire, int in the simulator: a value past INT_MAX must stay out of range
-// rather than wrap into it.
-int to_int(std::uint32_t v) {
-  return v > INT_MAX ? INT_MAX : static_cast<int>(v);
+using google::protobuf::EnumDescriptor;
+using google::protobuf::FieldDescriptor;
+
+// The one EnvConfig field that is not the simulator's text setting of the same name: the map
+// travels as bytes, and the server reads no paths.
+constexpr std::string_view kMapData = "map_data";
+
+RequestError bad_config(const FieldDescriptor& field, const std::string& message) {
+  return RequestError(v1::Error::INVALID_ARGUMENT, "config." + field.name(), message);
 }
 
-double finite(double v, const char* name) {
-  if (!std::isfinite(v)) {
-    throw RequestError(v1::Error::INVALID_ARGUMENT, std::string("config.") + name,
-                       std::string(name) + " must be a finite number");
+// GENERATOR_, OBSERVATION_MODE_, COLLISION_: what the values of an enum share.
+std::string enum_prefix(const EnumDescriptor& e) {
+  std::string prefix = e.value(0)->name();
+  for (int i = 1; i < e.value_count(); ++i) {
+    const std::string& name = e.value(i)->name();
+    std::size_t n = 0;
+    while (n < prefix.size() && n < name.size() && prefix[n] == name[n]) ++n;
+    prefix.resize(n);
   }
-  return v;
+  return prefix.substr(0, prefix.rfind('_') + 1);
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// A set field's value as the simulator's text setting: a number, or an enum value's name
+// without its prefix in lower case (GENERATOR_ROOMS -> "rooms"). Empty: keep the default.
+std::string sim_text(const v1::EnvConfig& in, const FieldDescriptor& field) {
+  const auto* r = in.GetReflection();
+  switch (field.cpp_type()) {
+    case FieldDescriptor::CPPTYPE_UINT32: {
+      // uint32 on the wire, int in the simulator: a value past INT_MAX must stay out of
+      // range rather than wrap into it.
+      const std::uint32_t v = r->GetUInt32(in, &field);
+      return std::to_string(v > INT_MAX ? INT_MAX : v);
+    }
+    case FieldDescriptor::CPPTYPE_DOUBLE: {
+      const double v = r->GetDouble(in, &field);
+      if (!std::isfinite(v)) throw bad_config(field, field.name() + " must be a finite number");
+      char buf[32];
+      const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+      return std::string(buf, end);
+    }
+    case FieldDescriptor::CPPTYPE_ENUM: {
+      const EnumDescriptor& e = *field.enum_type();
+      const int number = r->GetEnumValue(in, &field);
+      if (number == 0) return "";  // *_UNSPECIFIED: the default
+      const auto* value = e.FindValueByNumber(number);
+      const std::string prefix = enum_prefix(e);
+      if (!value) {
+        std::string choices;
+        for (int i = 1; i < e.value_count(); ++i)
+          choices += (i > 1 ? ", " : "") + e.value(i)->name();
+        throw bad_config(
+            field, "unknown " + field.name() + " " + std::to_string(number) + "; use " + choices);
+      }
+      return lower(value->name().substr(prefix.size()));
+    }
+    default:
+      throw bad_config(field, "cannot be set by this server");
+  }
+}
+
+// The simulator's text setting back into the proto field of the same name.
+void set_from_text(const FieldDescriptor& field, const std::string& text, v1::EnvConfig* out) {
+  const auto* r = out->GetReflection();
+  switch (field.cpp_type()) {
+    case FieldDescriptor::CPPTYPE_UINT32:
+      r->SetUInt32(out, &field, static_cast<std::uint32_t>(std::stoul(text)));
+      break;
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+      r->SetDouble(out, &field, std::strtod(text.c_str(), nullptr));
+      break;
+    case FieldDescriptor::CPPTYPE_ENUM: {
+      const EnumDescriptor& e = *field.enum_type();
+      const auto* value = e.FindValueByName(enum_prefix(e) + upper(text));
+      if (value) r->SetEnumValue(out, &field, value->number());
+      break;
+    }
+    default:
+      break;
+  }
 }
 
 }  // namespace
 
+// Every EnvConfig field but map_data is the simulator's setting of the same name (svc.proto
+// and sim::Config agree on the names, tested in tests/server/daemon): the mapping is derived
+// from the descriptor, so a new field needs no change here.
 sim::Config to_sim_config(const v1::EnvConfig& in) {
   sim::Config c;
-  if (in.has_height()) c.height = to_int(in.height());
-  if (in.has_width()) c.width = to_int(in.width());
-  if (in.has_generator()) {
-    switch (in.generator()) {
-      case v1::GENERATOR_UNSPECIFIED:
-      case v1::GENERATOR_PAPER:
-        c.generator = sim::Generator::kPaper;
-        break;
-      case v1::GENERATOR_ROOMS:
-        c.generator = sim::Generator::kRooms;
-        break;
-      case v1::GENERATOR_FILE:
-        c.generator = sim::Generator::kFile;
-        break;
-      default:
-        throw RequestError(v1::Error::INVALID_ARGUMENT, "config.generator",
-                           "unknown generator " + std::to_string(in.generator()) +
-                               "; use GENERATOR_PAPER, GENERATOR_ROOMS or GENERATOR_FILE");
+  std::vector<const FieldDescriptor*> fields;
+  in.GetReflection()->ListFields(in, &fields);
+  for (const FieldDescriptor* field : fields) {
+    if (field->name() == kMapData) continue;
+    const std::string text = sim_text(in, *field);
+    if (text.empty()) continue;
+    try {
+      c.set(field->name(), text);
+    } catch (const sim::ConfigError& e) {
+      throw bad_config(*field, e.what());
     }
-  } else if (in.has_map_data()) {
-    // A map sent without a generator can only mean "use this map".
-    c.generator = sim::Generator::kFile;
   }
-  if (in.has_map_data()) c.map_data = in.map_data();
+  if (in.has_map_data()) {
+    c.map_data = in.map_data();
+    // A map sent without a generator can only mean "use this map".
+    if (!in.has_generator()) c.generator = sim::Generator::kFile;
+  }
   if (c.generator == sim::Generator::kFile && c.map_data.empty()) {
     throw RequestError(v1::Error::INVALID_ARGUMENT, "config.map_data",
                        "GENERATOR_FILE needs the map itself in map_data (PNG or text map bytes); "
                        "the server reads no files");
   }
-  if (in.has_view_radius()) c.view_radius = to_int(in.view_radius());
-  if (in.has_frames()) c.frames = to_int(in.frames());
-  if (in.has_observation()) {
-    switch (in.observation()) {
-      case v1::OBSERVATION_MODE_UNSPECIFIED:
-      case v1::OBSERVATION_MODE_GRAY:
-        c.observation = sim::ObservationMode::kGray;
-        break;
-      case v1::OBSERVATION_MODE_RGB:
-        c.observation = sim::ObservationMode::kRgb;
-        break;
-      case v1::OBSERVATION_MODE_CELLS:
-        c.observation = sim::ObservationMode::kCells;
-        break;
-      default:
-        throw RequestError(v1::Error::INVALID_ARGUMENT, "config.observation",
-                           "unknown observation mode " + std::to_string(in.observation()) +
-                               "; use OBSERVATION_MODE_GRAY, _RGB or _CELLS");
-    }
-  }
-  if (in.has_max_steps()) c.max_steps = to_int(in.max_steps());
-  if (in.has_collision()) {
-    switch (in.collision()) {
-      case v1::COLLISION_UNSPECIFIED:
-      case v1::COLLISION_TERMINATE:
-        c.collision = sim::Collision::kTerminate;
-        break;
-      case v1::COLLISION_BUMP:
-        c.collision = sim::Collision::kBump;
-        break;
-      default:
-        throw RequestError(v1::Error::INVALID_ARGUMENT, "config.collision",
-                           "unknown collision " + std::to_string(in.collision()) +
-                               "; use COLLISION_TERMINATE or COLLISION_BUMP");
-    }
-  }
-#define SVC_DOUBLE_FIELD(name) \
-  if (in.has_##name()) c.name = finite(in.name(), #name)
-  SVC_DOUBLE_FIELD(reward_dirt);
-  SVC_DOUBLE_FIELD(reward_clean);
-  SVC_DOUBLE_FIELD(reward_visited);
-  SVC_DOUBLE_FIELD(reward_revisit);
-  SVC_DOUBLE_FIELD(reward_visited_min);
-  SVC_DOUBLE_FIELD(reward_heavy_dirt);
-  SVC_DOUBLE_FIELD(wall_penalty_per_dirt);
-  SVC_DOUBLE_FIELD(stop_penalty_per_dirt);
-  SVC_DOUBLE_FIELD(bump_penalty);
-  SVC_DOUBLE_FIELD(paper_wall_below);
-  SVC_DOUBLE_FIELD(paper_clean_above);
-  SVC_DOUBLE_FIELD(paper_heavy_above);
-#undef SVC_DOUBLE_FIELD
-  if (in.has_cell_px()) c.cell_px = to_int(in.cell_px());
   return c;
 }
 
 void to_proto_config(const sim::Config& c, int height, int width, v1::EnvConfig* out) {
   out->Clear();
+  const auto* descriptor = v1::EnvConfig::descriptor();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const FieldDescriptor& field = *descriptor->field(i);
+    if (field.name() != kMapData) set_from_text(field, c.get(field.name()), out);
+  }
   out->set_height(static_cast<std::uint32_t>(height));
   out->set_width(static_cast<std::uint32_t>(width));
-  switch (c.generator) {
-    case sim::Generator::kPaper:
-      out->set_generator(v1::GENERATOR_PAPER);
-      break;
-    case sim::Generator::kRooms:
-      out->set_generator(v1::GENERATOR_ROOMS);
-      break;
-    case sim::Generator::kFile:
-      out->set_generator(v1::GENERATOR_FILE);
-      break;
-  }
-  out->set_view_radius(static_cast<std::uint32_t>(c.view_radius));
-  out->set_frames(static_cast<std::uint32_t>(c.frames));
-  switch (c.observation) {
-    case sim::ObservationMode::kGray:
-      out->set_observation(v1::OBSERVATION_MODE_GRAY);
-      break;
-    case sim::ObservationMode::kRgb:
-      out->set_observation(v1::OBSERVATION_MODE_RGB);
-      break;
-    case sim::ObservationMode::kCells:
-      out->set_observation(v1::OBSERVATION_MODE_CELLS);
-      break;
-  }
-  out->set_max_steps(static_cast<std::uint32_t>(c.max_steps));
-  out->set_collision(c.collision == sim::Collision::kBump ? v1::COLLISION_BUMP
-                                                          : v1::COLLISION_TERMINATE);
-  out->set_reward_dirt(c.reward_dirt);
-  out->set_reward_clean(c.reward_clean);
-  out->set_reward_visited(c.reward_visited);
-  out->set_reward_revisit(c.reward_revisit);
-  out->set_reward_visited_min(c.reward_visited_min);
-  out->set_reward_heavy_dirt(c.reward_heavy_dirt);
-  out->set_wall_penalty_per_dirt(c.wall_penalty_per_dirt);
-  out->set_stop_penalty_per_dirt(c.stop_penalty_per_dirt);
-  out->set_bump_penalty(c.bump_penalty);
-  out->set_cell_px(static_cast<std::uint32_t>(c.cell_px));
-  out->set_paper_wall_below(c.paper_wall_below);
-  out->set_paper_clean_above(c.paper_clean_above);
-  out->set_paper_heavy_above(c.paper_heavy_above);
 }
 
 sim::Autoreset to_sim_autoreset(v1::AutoresetMode mode) {

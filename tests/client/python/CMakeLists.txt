@@ -26,7 +26,7 @@ function(svc_python_test module)
 endfunction()
 
 # Need no server: the client alone, a scripted fake peer, a dead endpoint.
-foreach(module test_package test_transport test_spaces test_config test_curve)
+foreach(module test_package test_transport test_spaces test_config test_curve test_vocabulary)
   svc_python_test(${module})
 endforeach()
 

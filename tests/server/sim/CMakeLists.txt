@@ -8,6 +8,7 @@ add_executable(sim_tests
   determinism_test.cc
   vector_env_test.cc
   render_test.cc
+  cell_test.cc
 )
 target_link_libraries(sim_tests PRIVATE svc_sim svc_warnings Catch2::Catch2WithMain)
 target_compile_definitions(sim_tests PRIVATE SVC_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")

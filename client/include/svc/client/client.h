@@ -14,9 +14,11 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "svc/v1/svc.pb.h"
+#include "svc/v1/vocabulary.h"
 
 namespace svc {
 
@@ -61,12 +63,19 @@ struct ClientOptions {
 };
 
 // The SPEC.md metrics of one copy's episode so far.
+// One copy's metrics: a member per field of svc.proto's Infos, of its type and name
+// (`episode_return` is SPEC.md's "return"). metric_names() and metric() reach them by SPEC's
+// names, for code that lists them all.
 struct Info {
-  std::uint32_t cleaned = 0, dirt_left = 0, initial_dirt = 0, steps = 0;
-  double dirt_cleaned = 0, efficiency = 0;
-  std::uint32_t wasted_moves = 0, heavy_entries = 0, collisions = 0;
-  double coverage = 0, episode_return = 0;
+#define SVC_CLIENT_INFO_MEMBER(field, spec_name, type) type field = 0;
+  SVC_V1_METRICS(SVC_CLIENT_INFO_MEMBER)
+#undef SVC_CLIENT_INFO_MEMBER
 };
+
+// SPEC.md's metric names, in svc.proto's order.
+const std::vector<std::string>& metric_names();
+// The metric of SPEC.md's name `name`; std::invalid_argument for an unknown one.
+double metric(const Info& info, std::string_view name);
 
 // One reset's or step's result for every copy of a handle.
 struct Batch {

@@ -21,8 +21,9 @@ struct EpisodeResult {
 std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int episodes,
                                     std::uint64_t seed);
 
-// SPEC.md's episode metrics by their names, in CSV column order, and one's value.
-const std::vector<std::string>& metric_names();
-double metric(const Info& info, const std::string& name);
+// SPEC.md's episode metrics by name: svc::metric_names() and svc::metric() (the client's,
+// derived from svc.proto).
+using svc::metric;
+using svc::metric_names;
 
 }  // namespace svc::agent

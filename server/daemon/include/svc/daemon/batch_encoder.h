@@ -9,15 +9,15 @@
 
 #include "svc/sim/vector_env.h"
 #include "svc/v1/svc.pb.h"
+#include "svc/v1/vocabulary.h"
 
 namespace svc::daemon {
 
-// The per-copy columns of one Infos message, sized.
+// The per-copy columns of one Infos message, sized: one pointer per metric of svc.proto.
 struct InfoColumns {
-  std::uint32_t *cleaned, *dirt_left, *initial_dirt, *steps;
-  double *dirt_cleaned, *efficiency;
-  std::uint32_t *wasted_moves, *heavy_entries, *collisions;
-  double *coverage, *episode_return;
+#define SVC_DAEMON_INFO_COLUMN(field, spec_name, type) type* field;
+  SVC_V1_METRICS(SVC_DAEMON_INFO_COLUMN)
+#undef SVC_DAEMON_INFO_COLUMN
 
   void put(const sim::EpisodeStats& stats, int at) const;
 };

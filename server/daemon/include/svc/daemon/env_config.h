@@ -1,6 +1,8 @@
 // The environment configuration between the wire and the simulator: proto EnvConfig to
 // sim::Config (unset fields keep SPEC.md's defaults), and back, every field resolved, for the
-// spec a make answers with.
+// spec a make answers with. Derived from EnvConfig's descriptor: every field but map_data is
+// the simulator's text setting of the same name (sim::Config::set/get), enums by their value
+// names without the prefix in lower case (GENERATOR_ROOMS is "rooms").
 #pragma once
 
 #include "svc/sim/config.h"

@@ -1,0 +1,63 @@
+"""The environment's vocabulary, from svc.proto's descriptors: metrics and cell kinds.
+
+svc.proto defines them once for every language (the fields of ``Infos``, the values of
+``Cell`` with their options ``rgb`` and ``gray``); this module reads them from the generated
+``svc_pb2``, so a new metric or colour reaches Python without a change here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Tuple
+
+import numpy as np
+from google.protobuf.descriptor import FieldDescriptor
+
+from ._proto import pb
+
+__all__ = ["Metric", "METRICS", "INFO_KEYS", "CellKind", "CELL_KINDS"]
+
+_DTYPES = {FieldDescriptor.CPPTYPE_UINT32: np.uint32, FieldDescriptor.CPPTYPE_DOUBLE: np.float64}
+
+
+@dataclass(frozen=True)
+class Metric:
+    """One of SPEC.md's metrics: its ``name`` in SPEC.md and in ``info``, the ``field`` of
+    ``svc.v1.Infos`` it travels in, and its numpy ``dtype``."""
+
+    name: str
+    field: str
+    dtype: Any
+
+
+@dataclass(frozen=True)
+class CellKind:
+    """A cell kind: its ``name`` (``"HEAVY_DIRT"``), its ``number`` in ``cells`` observations,
+    its colour ``rgb`` in renders and ``rgb`` observations, its level ``gray`` in ``gray``
+    observations."""
+
+    name: str
+    number: int
+    rgb: Tuple[int, int, int]
+    gray: int
+
+
+def _metric(field: Any) -> Metric:
+    spec_name = field.GetOptions().Extensions[pb.spec_name]
+    return Metric(spec_name or field.name, field.name, _DTYPES[field.cpp_type])
+
+
+def _cell_kind(value: Any) -> CellKind:
+    options = value.GetOptions()
+    rgb = options.Extensions[pb.rgb]
+    return CellKind(value.name[len("CELL_"):], value.number,
+                    ((rgb >> 16) & 0xFF, (rgb >> 8) & 0xFF, rgb & 0xFF), options.Extensions[pb.gray])
+
+
+#: SPEC.md's metrics, in svc.proto's order.
+METRICS: Tuple[Metric, ...] = tuple(_metric(f) for f in pb.Infos.DESCRIPTOR.fields)
+#: Their names: the keys of every ``info``.
+INFO_KEYS: Tuple[str, ...] = tuple(m.name for m in METRICS)
+#: The cell kinds, by number.
+CELL_KINDS: Tuple[CellKind, ...] = tuple(
+    sorted((_cell_kind(v) for v in pb.Cell.DESCRIPTOR.values), key=lambda k: k.number))
