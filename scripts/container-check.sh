@@ -42,13 +42,14 @@ step=0
 stage() { step=$((step + 1)); echo "== [$step] $*"; }
 fail() { echo "container-check: FAILED: $*" >&2; exit 1; }
 free_port() { "$PYTHON" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
-# Waits until a svc-server answers on loopback port $1 (a bare TCP connect is enough).
+# Waits until a svc-server answers on loopback port $1 (a bare TCP connect is enough); making
+# the container copies the image first (buildah's vfs storage), which takes a while.
 wait_port() {
-  for _ in $(seq 1 600); do
+  for _ in $(seq 1 1800); do
     "$PYTHON" -c "import socket,sys; s=socket.socket(); sys.exit(s.connect_ex(('127.0.0.1',$1)))" && return 0
     sleep 0.1
   done
-  fail "no svc-server on port $1 after 60 s"
+  fail "no svc-server on port $1 after 180 s"
 }
 mb() { awk -v b="$1" 'BEGIN { printf "%.1f", b / 1e6 }'; }
 image_bytes() { podman "${STORE[@]}" image inspect --format '{{.Size}}' "$1"; }
