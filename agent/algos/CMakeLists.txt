@@ -12,6 +12,7 @@ add_library(svc_agents STATIC
   src/svc_a2c.cc
   src/a2c.cc
   src/reinforce.cc
+  src/returns.cc
   src/trainer.cc
   src/evaluator.cc
   src/greedy_agent.cc

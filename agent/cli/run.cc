@@ -167,6 +167,7 @@ void record_episode(const RunOptions& o, std::ostream& out) {
   RemoteVectorEnv env(client, o.config, 1, o.seed, v1::AUTORESET_MODE_DISABLED);
   auto agent = make_agent(one, env.spec(), 1);
   agent->set_training(false);
+  agent->set_deterministic(o.deterministic);
   record::RecorderOptions ro;
   ro.max_frames = o.record_frames;
   ro.captions = true;
@@ -213,6 +214,10 @@ std::vector<EpisodeResult> run_eval(const RunOptions& o, std::ostream& out) {
   auto agent = make_agent(eo, c.env->spec(), c.env->num_copies());
   if (agent->learns() && o.load.empty())
     out << "note: evaluating an untrained " << o.algo << " (no --load)\n";
+  agent->set_deterministic(o.deterministic);
+  if (agent->learns())
+    out << "actions: " << (o.deterministic ? "the most likely (--deterministic)" : "sampled")
+        << "\n";
   const auto results = evaluate(*agent, *c.env, o.episodes, o.seed);
   if (!o.csv.empty()) write_episode_csv(o.csv, o.algo, results);
   print_summary(out, o.algo, results);

@@ -3,6 +3,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 set(SVC_NN_SOURCES
   src/rng.cc
+  src/layer.cc
+  src/sparse.cc
   src/init.cc
   src/dense.cc
   src/relu.cc

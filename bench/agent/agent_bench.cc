@@ -1,5 +1,7 @@
 // agent_bench: environment steps/s and gradient updates/s while training each algorithm,
-// with 1 and 16 copies, against a svc-server it starts on a free loopback port.
+// with 1, 16 and 64 copies, against a svc-server it starts on a free loopback port. The
+// random agent learns nothing: its rate is the server's and the wire's, the ceiling of every
+// learner, so each learner's line also gives its share of that ceiling at the same copies.
 // Prints one line per run, then one JSON object (the 16-copy figures as the headline).
 //
 //   agent_bench [--seconds S] [--server PATH]
@@ -23,7 +25,7 @@ int main(int argc, char** argv) {
   svc::testing::ServerProcess process(server, {"--log-level", "warn"});
   std::map<std::string, double> json;
   for (const std::string algo : {"random", "a2c", "reinforce", "svc-a2c"}) {
-    for (int envs : {1, 16}) {
+    for (int envs : {1, 16, 64}) {
       svc::agent::RunOptions o;
       o.algo = algo;
       o.connect = {process.endpoint()};
@@ -39,9 +41,13 @@ int main(int argc, char** argv) {
       const double rate = std::max(100.0, svc::agent::run_train(o, sink).steps_per_s);
       o.steps = static_cast<std::uint64_t>(rate * seconds);
       const auto p = svc::agent::run_train(o, sink);
-      std::printf("%-10s envs %2d: %10.0f env steps/s  %8.1f updates/s  (%llu steps in %.1f s)\n",
+      const std::string ceiling = "random_train_steps_per_s_envs" + std::to_string(envs);
+      char share[48] = "";
+      if (algo != "random" && json.count(ceiling))
+        std::snprintf(share, sizeof share, "  %.2fx random", p.steps_per_s / json[ceiling]);
+      std::printf("%-10s envs %2d: %10.0f env steps/s  %8.1f updates/s  (%llu steps in %.1f s)%s\n",
                   algo.c_str(), envs, p.steps_per_s, p.updates_per_s,
-                  static_cast<unsigned long long>(p.steps), p.seconds);
+                  static_cast<unsigned long long>(p.steps), p.seconds, share);
       std::fflush(stdout);
       std::string key = algo;
       for (auto& c : key)

@@ -83,26 +83,40 @@ const Batch& RemoteVectorEnv::reset(std::optional<std::uint64_t> seed) {
 }
 
 const Batch& RemoteVectorEnv::step(std::span<const std::uint8_t> actions) {
+  send_step(actions);
+  return receive_step();
+}
+
+void RemoteVectorEnv::send_step(std::span<const std::uint8_t> actions) {
   if (parts_.empty()) throw std::logic_error("RemoteVectorEnv is closed");
+  if (in_flight_ != 0) throw std::logic_error("RemoteVectorEnv: a step is already in flight");
   if (actions.size() != static_cast<std::size_t>(num_copies_)) {
     throw std::invalid_argument("expected " + std::to_string(num_copies_) + " actions, got " +
                                 std::to_string(actions.size()));
   }
   // Every server steps at the same time; the replies are collected in order.
-  std::size_t sent = 0, received = 0;
-  bool receiving = false;
   try {
-    for (; sent < parts_.size(); ++sent) {
-      const Part& p = parts_[sent];
+    for (const Part& p : parts_) {
       p.client->send_step(p.handle, actions.subspan(p.first, p.count));
+      ++in_flight_;
     }
-    receiving = true;
+  } catch (...) {
+    drain(0);
+    throw;
+  }
+}
+
+const Batch& RemoteVectorEnv::receive_step() {
+  if (in_flight_ != parts_.size() || parts_.empty())
+    throw std::logic_error("RemoteVectorEnv: receive_step() without a step in flight");
+  std::size_t received = 0;
+  try {
     if (parts_.size() == 1) {
       parts_[0].client->receive_step(batch_);  // one server: its batch is the whole
       ++received;
     } else {
       part_batches_.resize(parts_.size());
-      for (; received < sent; ++received)
+      for (; received < parts_.size(); ++received)
         parts_[received].client->receive_step(part_batches_[received]);
       start_whole(num_copies_, observation_size_, batch_);
       for (std::size_t k = 0; k < parts_.size(); ++k) {
@@ -111,15 +125,21 @@ const Batch& RemoteVectorEnv::step(std::span<const std::uint8_t> actions) {
     }
   } catch (...) {
     // Leave no client with a reply still owed, so the next call starts clean.
-    for (std::size_t i = received + (receiving ? 1 : 0); i < sent; ++i) {
-      try {
-        parts_[i].client->receive_step();
-      } catch (...) {
-      }
-    }
+    drain(received + 1);
     throw;
   }
+  in_flight_ = 0;
   return batch_;
+}
+
+void RemoteVectorEnv::drain(std::size_t from) {
+  for (std::size_t i = from; i < in_flight_; ++i) {
+    try {
+      parts_[i].client->receive_step();
+    } catch (...) {
+    }
+  }
+  in_flight_ = 0;
 }
 
 Rendered RemoteVectorEnv::render(int copy, v1::RenderFormat format) {
@@ -133,6 +153,7 @@ Rendered RemoteVectorEnv::render(int copy, v1::RenderFormat format) {
 }
 
 void RemoteVectorEnv::close() {
+  drain(0);
   for (const Part& p : parts_) {
     try {
       p.client->close(p.handle);

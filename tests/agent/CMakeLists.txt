@@ -13,7 +13,8 @@ target_compile_definitions(svc_agent_test_support INTERFACE
 target_link_libraries(svc_agent_test_support INTERFACE svc_agent_cli svc_server_process
   Catch2::Catch2WithMain)
 
-add_executable(svc_agent_tests agents_against_server_test.cc parameters_test.cc)
+add_executable(svc_agent_tests agents_against_server_test.cc parameters_test.cc
+  algos/returns_test.cc algos/reinforce_test.cc)
 target_link_libraries(svc_agent_tests PRIVATE svc_agent_test_support svc_warnings)
 add_dependencies(svc_agent_tests svc-server svc-agent)
 catch_discover_tests(svc_agent_tests TEST_PREFIX "agent: " PROPERTIES TIMEOUT 300)

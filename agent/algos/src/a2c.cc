@@ -2,7 +2,7 @@
 
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
-#include "svc/agent/features.h"
+#include "svc/agent/returns.h"
 #include "svc/nn/checkpoint.h"
 #include "svc/nn/gradient.h"
 #include "svc/nn/mlp.h"
@@ -19,11 +19,19 @@ nn::Sequential make_net(AgentOptions& o, int inputs, nn::Rng& rng, int outputs, 
   return nn::make_mlp(inputs, {h1, h2}, outputs, rng, gain);
 }
 
+FeatureSpec one_hot_features(AgentOptions& o) {
+  FeatureSpec f = feature_spec(o.spec, o.parameters, 1);
+  if (f.encoding != Encoding::kCellOneHot)
+    throw std::invalid_argument("a2c: takes the one-hot input only (onehot=1)");
+  return f;
+}
+
 }  // namespace
 
 A2c::A2c(AgentOptions& o)
     : n_steps_(o.parameters.integer("n_steps", 5)),
       gamma_(o.parameters.number("gamma", 0.99)),
+      gae_lambda_(o.parameters.number("gae_lambda", 1.0)),
       vf_coef_(o.parameters.number("vf_coef", 0.5)),
       ent_coef_(o.parameters.number("ent_coef", 0.01)),
       max_grad_norm_(o.parameters.number("max_grad_norm", 0.5)),
@@ -32,83 +40,80 @@ A2c::A2c(AgentOptions& o)
                   .alpha = o.parameters.number("rms_alpha", 0.99),
                   .epsilon = o.parameters.number("rms_eps", 1e-5)}),
       rng_(o.seed),
-      features_(feature_spec(o.spec, o.parameters, 1)) {
+      features_(one_hot_features(o)) {
   nn::Rng init(o.seed ^ 0xA2C0A2C0ULL);
   // A small policy head starts the policy near uniform, as SB3's orthogonal init with gain
   // 0.01 does; the value head starts at the usual scale.
   actor_ = make_net(o, features_.inputs(), init, policy_actions(o.spec, o.parameters), 0.01);
   critic_ = make_net(o, features_.inputs(), init, 1, 1.0);
   if (n_steps_ < 1) throw std::invalid_argument("a2c: n_steps must be at least 1");
+  if (gae_lambda_ < 0 || gae_lambda_ > 1)
+    throw std::invalid_argument("a2c: gae_lambda must be between 0 and 1");
 }
 
 void A2c::act(const Observations& observations, std::span<std::uint8_t> actions) {
-  const nn::Matrix p =
-      nn::softmax_columns(actor_.forward(to_features(observations, features_), nn::Mode::kEval));
-  for (int i = 0; i < observations.count; ++i) actions[i] = sample_categorical(p, i, rng_);
+  to_sparse_features(observations, features_, acting_);
+  const nn::Matrix p = nn::softmax_columns(actor_.forward(acting_, nn::Mode::kInference));
+  for (int i = 0; i < observations.count; ++i)
+    actions[i] = choose_action(p, i, rng_, deterministic_);
 }
 
 void A2c::observe(const Transition& t) {
   if (!training_) return;
-  Step s;
-  s.states = to_features(t.observations, features_);
-  s.next_states = to_features(t.next_observations, features_);
-  s.actions.assign(t.actions.begin(), t.actions.end());
-  s.terminated.assign(t.terminated.begin(), t.terminated.end());
-  s.truncated.assign(t.truncated.begin(), t.truncated.end());
-  s.rewards.assign(t.rewards.begin(), t.rewards.end());
-  rollout_.push_back(std::move(s));
-  if (static_cast<int>(rollout_.size()) >= n_steps_) update();
+  if (steps_ >= n_steps_) update();  // a driver that never calls learn() still trains
+  const int copies = t.observations.count;
+  if (steps_ == 0) {
+    copies_ = copies;
+    states_.clear(features_.inputs());
+    bootstrap_.clear(features_.inputs());
+    bootstrap_samples_.clear();
+    actions_.clear();
+    terminated_.clear();
+    truncated_.clear();
+    rewards_.clear();
+  } else if (copies != copies_) {
+    throw std::invalid_argument("a2c: the number of copies changed within a rollout");
+  }
+  const bool last = steps_ + 1 == n_steps_;
+  for (int i = 0; i < copies; ++i) {
+    append_sparse_features(t.observations[i], features_, states_);
+    if ((t.truncated[i] && !t.terminated[i]) || (last && !t.terminated[i])) {
+      append_sparse_features(t.next_observations[i], features_, bootstrap_);
+      bootstrap_samples_.push_back(steps_ * copies + i);
+    }
+    rewards_.push_back(static_cast<float>(reward_scale_ * t.rewards[i]));
+  }
+  actions_.insert(actions_.end(), t.actions.begin(), t.actions.end());
+  terminated_.insert(terminated_.end(), t.terminated.begin(), t.terminated.end());
+  truncated_.insert(truncated_.end(), t.truncated.begin(), t.truncated.end());
+  ++steps_;
+}
+
+void A2c::learn() {
+  if (training_ && steps_ >= n_steps_) update();
 }
 
 void A2c::update() {
-  const int steps = static_cast<int>(rollout_.size());
-  const int copies = static_cast<int>(rollout_.front().actions.size());
-  const auto rows = rollout_.front().states.rows();
-  const int n = steps * copies;
-  // Sample k = t * copies + i: step t, copy i.
-  nn::Matrix states(rows, n), next_states(rows, n);
-  std::vector<std::uint8_t> actions(n);
-  for (int t = 0; t < steps; ++t) {
-    states.middleCols(t * copies, copies) = rollout_[t].states;
-    next_states.middleCols(t * copies, copies) = rollout_[t].next_states;
-    std::copy(rollout_[t].actions.begin(), rollout_[t].actions.end(), actions.begin() + t * copies);
+  const int n = steps_ * copies_;
+  // The bootstrap values first: a forward pass keeps its input for backward(), so the
+  // training pass must be the critic's last before it.
+  std::vector<nn::Scalar> next_values(static_cast<std::size_t>(n), 0);
+  if (bootstrap_.cols() > 0) {
+    const nn::Matrix v = critic_.forward(bootstrap_, nn::Mode::kInference);
+    for (int j = 0; j < bootstrap_.cols(); ++j) next_values[bootstrap_samples_[j]] = v(0, j);
   }
-  const nn::Matrix next_values = critic_.forward(next_states, nn::Mode::kEval);
-
-  // n-step returns, backwards: a terminal step stops the sum, a truncated one bootstraps from
-  // the critic's value of its own last observation, the rollout's end from the next state.
-  std::vector<nn::Scalar> returns(n);
-  std::vector<double> running(copies);
-  for (int i = 0; i < copies; ++i) running[i] = next_values(0, (steps - 1) * copies + i);
-  for (int t = steps - 1; t >= 0; --t) {
-    const Step& s = rollout_[t];
-    for (int i = 0; i < copies; ++i) {
-      const int k = t * copies + i;
-      const double r = reward_scale_ * s.rewards[i];
-      if (s.terminated[i])
-        running[i] = r;
-      else if (s.truncated[i])
-        running[i] = r + gamma_ * next_values(0, k);
-      else
-        running[i] = r + gamma_ * running[i];
-      returns[k] = static_cast<nn::Scalar>(running[i]);
-    }
-  }
-  rollout_.clear();
-
   actor_.zero_grad();
   critic_.zero_grad();
-  const nn::Matrix values = critic_.forward(states, nn::Mode::kTrain);
-  std::vector<nn::Scalar> advantages(n);
-  nn::Matrix targets(1, n);
-  for (int k = 0; k < n; ++k) {
-    advantages[k] = returns[k] - values(0, k);
-    targets(0, k) = returns[k];
-  }
-  const auto pg =
-      nn::policy_gradient(actor_.forward(states, nn::Mode::kTrain), actions, advantages, ent_coef_);
+  const nn::Matrix values = critic_.forward(states_, nn::Mode::kTrain);
+  const Advantages a = estimate_advantages(
+      Rollout{steps_, copies_, rewards_, terminated_, truncated_,
+              std::span<const nn::Scalar>(values.data(), static_cast<std::size_t>(n)), next_values},
+      gamma_, gae_lambda_);
+
+  const auto pg = nn::policy_gradient(actor_.forward(states_, nn::Mode::kTrain), actions_,
+                                      a.advantages, ent_coef_);
   actor_.backward(pg.grad, false);
-  auto vf = nn::mse(values, targets);
+  const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));
   critic_.backward(vf.grad * static_cast<nn::Scalar>(vf_coef_), false);
 
   auto params = actor_.parameters();
@@ -116,6 +121,7 @@ void A2c::update() {
   nn::clip_grad_norm(params, max_grad_norm_);
   optimizer_.step(params);
   ++updates_;
+  steps_ = 0;
 }
 
 void A2c::save(nn::CheckpointWriter& w) {

@@ -17,4 +17,16 @@ std::uint8_t sample_categorical(const nn::Matrix& probabilities, Eigen::Index co
   return 0;
 }
 
+std::uint8_t argmax_categorical(const nn::Matrix& probabilities, Eigen::Index column) {
+  Eigen::Index best = 0;
+  probabilities.col(column).maxCoeff(&best);
+  return static_cast<std::uint8_t>(best);
+}
+
+std::uint8_t choose_action(const nn::Matrix& probabilities, Eigen::Index column, nn::Rng& rng,
+                           bool deterministic) {
+  return deterministic ? argmax_categorical(probabilities, column)
+                       : sample_categorical(probabilities, column, rng);
+}
+
 }  // namespace svc::agent

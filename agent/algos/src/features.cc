@@ -1,6 +1,7 @@
 #include "svc/agent/features.h"
 
 #include <array>
+#include <stdexcept>
 
 namespace svc::agent {
 namespace {
@@ -53,6 +54,28 @@ void to_features(std::span<const std::uint8_t> observation, const FeatureSpec& s
       if (ch >= 0) col(base + Eigen::Index{ch} * spec.frame_cells + cell) = 1;
     }
   }
+}
+
+void append_sparse_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
+                            nn::SparseBatch& out) {
+  if (spec.encoding != Encoding::kCellOneHot)
+    throw std::invalid_argument("sparse features need the one-hot encoding");
+  const int first = spec.frames - spec.frames_used;
+  for (int f = 0; f < spec.frames_used; ++f) {
+    const std::uint8_t* frame = observation.data() + (first + f) * spec.frame_cells;
+    const int base = f * spec.frame_cells * kKinds;
+    for (int cell = 0; cell < spec.frame_cells; ++cell) {
+      const int ch = kChannel[frame[cell]];
+      if (ch >= 0) out.add(base + ch * spec.frame_cells + cell);
+    }
+  }
+  out.end_column();
+}
+
+void to_sparse_features(const Observations& observations, const FeatureSpec& spec,
+                        nn::SparseBatch& out) {
+  out.clear(spec.inputs());
+  for (int i = 0; i < observations.count; ++i) append_sparse_features(observations[i], spec, out);
 }
 
 nn::Matrix to_features(const Observations& observations, const FeatureSpec& spec) {

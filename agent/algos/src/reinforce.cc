@@ -5,7 +5,7 @@
 
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
-#include "svc/agent/features.h"
+#include "svc/agent/returns.h"
 #include "svc/nn/checkpoint.h"
 #include "svc/nn/gradient.h"
 #include "svc/nn/mlp.h"
@@ -14,20 +14,33 @@
 #include "svc/nn/softmax.h"
 
 namespace svc::agent {
+namespace {
+
+FeatureSpec one_hot_features(AgentOptions& o) {
+  FeatureSpec f = feature_spec(o.spec, o.parameters, 1);
+  if (f.encoding != Encoding::kCellOneHot)
+    throw std::invalid_argument("reinforce: takes the one-hot input only (onehot=1)");
+  return f;
+}
+
+}  // namespace
 
 Reinforce::Reinforce(AgentOptions& o)
     : gamma_(o.parameters.number("gamma", 0.99)),
       ent_coef_(o.parameters.number("ent_coef", 0.01)),
       reward_scale_(o.parameters.number("reward_scale", 0.1)),
       max_grad_norm_(o.parameters.number("max_grad_norm", 1.0)),
+      horizon_(o.parameters.integer("horizon", 1000)),
       batch_steps_(o.parameters.integer("batch_steps", 512)),
       normalize_(o.parameters.integer("normalize_advantage", 1) != 0),
       policy_optimizer_({.learning_rate = o.parameters.number("policy_lr", 1e-3)}),
       value_optimizer_({.learning_rate = o.parameters.number("value_lr", 1e-3)}),
       rng_(o.seed),
-      features_(feature_spec(o.spec, o.parameters, 1)),
-      episodes_(o.num_copies),
-      observation_size_(static_cast<std::size_t>(observation_inputs(o.spec))) {
+      features_(one_hot_features(o)),
+      observation_size_(static_cast<std::size_t>(observation_inputs(o.spec))),
+      pending_(static_cast<std::size_t>(o.num_copies)) {
+  if (horizon_ < 1 || batch_steps_ < 1)
+    throw std::invalid_argument("reinforce: horizon and batch_steps must be at least 1");
   const int h1 = o.parameters.integer("hidden1", 256);
   const int h2 = o.parameters.integer("hidden2", 64);
   nn::Rng init(o.seed ^ 0x5E1F0CEULL);
@@ -37,59 +50,102 @@ Reinforce::Reinforce(AgentOptions& o)
 }
 
 void Reinforce::act(const Observations& observations, std::span<std::uint8_t> actions) {
-  const nn::Matrix p =
-      nn::softmax_columns(policy_.forward(to_features(observations, features_), nn::Mode::kEval));
-  for (int i = 0; i < observations.count; ++i) actions[i] = sample_categorical(p, i, rng_);
+  to_sparse_features(observations, features_, acting_);
+  const nn::Matrix p = nn::softmax_columns(policy_.forward(acting_, nn::Mode::kInference));
+  for (int i = 0; i < observations.count; ++i)
+    actions[i] = choose_action(p, i, rng_, deterministic_);
+}
+
+double Reinforce::value(std::span<const std::uint8_t> observation) {
+  one_.clear(features_.inputs());
+  append_sparse_features(observation, features_, one_);
+  return value_.forward(one_, nn::Mode::kInference)(0, 0);
 }
 
 void Reinforce::observe(const Transition& t) {
   if (!training_) return;
-  if (static_cast<int>(episodes_.size()) < t.observations.count)
-    episodes_.resize(t.observations.count);
+  if (static_cast<int>(pending_.size()) < t.observations.count)
+    pending_.resize(static_cast<std::size_t>(t.observations.count));
   for (int i = 0; i < t.observations.count; ++i) {
-    Episode& e = episodes_[i];
+    Pending& p = pending_[static_cast<std::size_t>(i)];
     const auto obs = t.observations[i];
-    e.observations.emplace_back(obs.begin(), obs.end());
-    e.actions.push_back(t.actions[i]);
-    e.rewards.push_back(t.rewards[i]);
+    p.observations.insert(p.observations.end(), obs.begin(), obs.end());
+    p.actions.push_back(t.actions[i]);
+    p.rewards.push_back(static_cast<float>(reward_scale_ * t.rewards[i]));
     if (t.terminated[i]) {
-      finish_episode(i, 0.0);
+      finish(p, p.actions.size(), 0.0);
     } else if (t.truncated[i]) {
-      nn::Matrix last(features_.inputs(), 1);
-      to_features(t.next_observations[i], features_, last, 0);
-      finish_episode(i, value_.forward(last, nn::Mode::kEval)(0, 0));
+      finish(p, p.actions.size(), value(t.next_observations[i]));
+    } else if (p.actions.size() >= 2 * static_cast<std::size_t>(horizon_)) {
+      // The older half has `horizon` or more rewards after it: its returns are final.
+      finish(p, static_cast<std::size_t>(horizon_), value(t.next_observations[i]));
     }
   }
-  if (batch_returns_.size() >= static_cast<std::size_t>(batch_steps_)) update();
+  // A driver that never calls learn() still trains, in bounded memory.
+  while (pool_.size() >= pool_limit()) update();
 }
 
-void Reinforce::finish_episode(int copy, double bootstrap) {
-  Episode& e = episodes_[copy];
-  const std::size_t n = e.rewards.size();
-  std::vector<nn::Scalar> g(n);
-  double running = bootstrap;
-  for (std::size_t t = n; t-- > 0;) {
-    running = reward_scale_ * e.rewards[t] + gamma_ * running;
-    g[t] = static_cast<nn::Scalar>(running);
-  }
-  for (std::size_t t = 0; t < n; ++t) {
-    batch_observations_.insert(batch_observations_.end(), e.observations[t].begin(),
-                               e.observations[t].end());
-    batch_actions_.push_back(e.actions[t]);
-    batch_returns_.push_back(g[t]);
-  }
-  e = Episode{};
+// Room for every copy's largest hand-over at once (2 x horizon steps each) and a batch, so
+// learn() - one mini-batch a step, while the server steps - is what drains the pool.
+std::size_t Reinforce::pool_limit() const {
+  return pending_.size() * 2 * static_cast<std::size_t>(horizon_) +
+         static_cast<std::size_t>(batch_steps_);
+}
+
+void Reinforce::Pool::drop_used(std::size_t observation_size) {
+  if (head < returns.size() / 2) return;  // compact once half of it is used
+  observations.erase(observations.begin(),
+                     observations.begin() + static_cast<std::ptrdiff_t>(head * observation_size));
+  actions.erase(actions.begin(), actions.begin() + static_cast<std::ptrdiff_t>(head));
+  returns.erase(returns.begin(), returns.begin() + static_cast<std::ptrdiff_t>(head));
+  head = 0;
+}
+
+void Reinforce::finish(Pending& p, std::size_t count, double bootstrap) {
+  const std::vector<nn::Scalar> g = discounted_returns(p.rewards, gamma_, bootstrap);
+  const auto bytes = static_cast<std::ptrdiff_t>(count * observation_size_);
+  const auto steps = static_cast<std::ptrdiff_t>(count);
+  pool_.observations.insert(pool_.observations.end(), p.observations.begin(),
+                            p.observations.begin() + bytes);
+  pool_.actions.insert(pool_.actions.end(), p.actions.begin(), p.actions.begin() + steps);
+  pool_.returns.insert(pool_.returns.end(), g.begin(), g.begin() + steps);
+  p.observations.erase(p.observations.begin(), p.observations.begin() + bytes);
+  p.actions.erase(p.actions.begin(), p.actions.begin() + static_cast<std::ptrdiff_t>(count));
+  p.rewards.erase(p.rewards.begin(), p.rewards.begin() + static_cast<std::ptrdiff_t>(count));
+}
+
+std::span<const nn::Scalar> Reinforce::waiting_returns() const {
+  return std::span<const nn::Scalar>(pool_.returns).subspan(pool_.head);
+}
+
+std::size_t Reinforce::pending_steps() const {
+  std::size_t n = 0;
+  for (const auto& p : pending_) n += p.actions.size();
+  return n;
+}
+
+void Reinforce::learn() {
+  if (training_ && pool_.size() >= static_cast<std::size_t>(batch_steps_)) update();
 }
 
 void Reinforce::update() {
-  const auto n = static_cast<int>(batch_returns_.size());
-  Observations obs{batch_observations_, n, observation_size_};
-  const nn::Matrix states = to_features(obs, features_);
+  const int n = batch_steps_;
+  nn::SparseBatch states(features_.inputs());
+  std::vector<std::uint8_t> actions(static_cast<std::size_t>(n));
+  nn::Matrix g(1, n);
+  for (int k = 0; k < n; ++k, ++pool_.head) {
+    append_sparse_features(
+        std::span<const std::uint8_t>(pool_.observations.data() + pool_.head * observation_size_,
+                                      observation_size_),
+        features_, states);
+    actions[static_cast<std::size_t>(k)] = pool_.actions[pool_.head];
+    g(0, k) = pool_.returns[pool_.head];
+  }
+  pool_.drop_used(observation_size_);
 
   value_.zero_grad();
   const nn::Matrix v = value_.forward(states, nn::Mode::kTrain);
-  const nn::Matrix g = Eigen::Map<const nn::Matrix>(batch_returns_.data(), 1, n);
-  std::vector<nn::Scalar> delta(n);
+  std::vector<nn::Scalar> delta(static_cast<std::size_t>(n));
   double mean = 0, sq = 0;
   for (int k = 0; k < n; ++k) {
     delta[k] = g(0, k) - v(0, k);
@@ -108,16 +164,12 @@ void Reinforce::update() {
   value_optimizer_.step(value_.parameters());
 
   policy_.zero_grad();
-  const auto pg = nn::policy_gradient(policy_.forward(states, nn::Mode::kTrain), batch_actions_,
-                                      delta, ent_coef_);
+  const auto pg =
+      nn::policy_gradient(policy_.forward(states, nn::Mode::kTrain), actions, delta, ent_coef_);
   policy_.backward(pg.grad, false);
   nn::clip_grad_norm(policy_.parameters(), max_grad_norm_);
   policy_optimizer_.step(policy_.parameters());
   ++updates_;
-
-  batch_observations_.clear();
-  batch_actions_.clear();
-  batch_returns_.clear();
 }
 
 void Reinforce::save(nn::CheckpointWriter& w) {

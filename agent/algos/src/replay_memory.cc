@@ -32,22 +32,14 @@ void ReplayMemory::push(std::span<const std::uint8_t> state,
 
 ReplayBatch ReplayMemory::sample(int batch_size, nn::Rng& rng) const {
   if (size_ == 0) throw std::logic_error("replay memory: sampling an empty memory");
-  const auto rows = static_cast<Eigen::Index>(observation_size_);
   ReplayBatch b;
-  b.states.resize(rows, batch_size);
-  b.next_states.resize(rows, batch_size);
+  b.slots.resize(static_cast<std::size_t>(batch_size));
   b.probabilities.resize(num_actions_, batch_size);
   b.rewards.resize(1, batch_size);
   b.ends.resize(1, batch_size);
-  constexpr nn::Scalar kScale = nn::Scalar(1) / nn::Scalar(255);
   for (int j = 0; j < batch_size; ++j) {
     const std::size_t k = rng.below(static_cast<std::uint32_t>(size_));
-    const std::uint8_t* s = states_.data() + k * observation_size_;
-    const std::uint8_t* n = next_states_.data() + k * observation_size_;
-    for (Eigen::Index r = 0; r < rows; ++r) {
-      b.states(r, j) = static_cast<nn::Scalar>(s[r]) * kScale;
-      b.next_states(r, j) = static_cast<nn::Scalar>(n[r]) * kScale;
-    }
+    b.slots[static_cast<std::size_t>(j)] = k;
     for (int a = 0; a < num_actions_; ++a)
       b.probabilities(a, j) = probabilities_[k * static_cast<std::size_t>(num_actions_) + a];
     b.rewards(0, j) = rewards_[k];

@@ -13,9 +13,9 @@
 namespace svc::agent {
 namespace {
 
-SvcA2cArchitecture architecture(AgentOptions& o) {
+SvcA2cArchitecture architecture(AgentOptions& o, const FeatureSpec& features) {
   SvcA2cArchitecture a;
-  a.inputs = observation_inputs(o.spec);
+  a.inputs = features.inputs();
   a.actions = action_count(o.spec);
   a.dropout = o.parameters.number("dropout", 0.4);
   a.hidden1 = o.parameters.integer("hidden1", 512);
@@ -35,10 +35,14 @@ void copy_weights(const std::vector<nn::Parameter>& to, const std::vector<nn::Pa
   nn::soft_update(to, from, 1.0);
 }
 
+FeatureSpec input_features(AgentOptions& o) {
+  return feature_spec(o.spec, o.parameters, 1);
+}
+
 }  // namespace
 
 SvcA2c::SvcA2c(AgentOptions& o)
-    : arch_(architecture(o)),
+    : arch_(architecture(o, input_features(o))),
       gamma_(o.parameters.number("gamma", 0.95)),
       tau_(o.parameters.number("tau", 0.01)),
       ent_coef_(o.parameters.number("ent_coef", 0.03)),
@@ -51,6 +55,8 @@ SvcA2c::SvcA2c(AgentOptions& o)
       explore_eps_(o.parameters.number("explore_eps", 0.1)),
       input_centre_(o.parameters.number("input_centre", 0.5)),
       rng_(o.seed),
+      features_(input_features(o)),
+      sparse_(features_.encoding == Encoding::kCellOneHot && arch_.dropout == 0),
       actor_(make_svc_a2c_actor(arch_, rng_, o.seed + 1)),
       target_actor_(make_svc_a2c_actor(arch_, rng_, o.seed + 11)),
       critic_(arch_, rng_, o.seed + 21),
@@ -58,7 +64,7 @@ SvcA2c::SvcA2c(AgentOptions& o)
       actor_optimizer_({.learning_rate = o.parameters.number("actor_lr", 1e-4)}),
       critic_optimizer_({.learning_rate = o.parameters.number("critic_lr", 1e-3)}),
       memory_(static_cast<std::size_t>(o.parameters.integer("memory", 50000)),
-              static_cast<std::size_t>(arch_.inputs), arch_.actions) {
+              static_cast<std::size_t>(observation_inputs(o.spec)), arch_.actions) {
   // The targets start as copies of the models they follow.
   copy_weights(target_actor_.parameters(), actor_.parameters());
   copy_weights(target_critic_.parameters(), critic_.parameters());
@@ -66,11 +72,26 @@ SvcA2c::SvcA2c(AgentOptions& o)
     throw std::invalid_argument("svc-a2c: batch and train_every must be at least 1");
 }
 
+template <class Observation>
+void SvcA2c::encode(int count, Observation observation, Input& input) const {
+  input.sparse = sparse_;
+  if (sparse_) {
+    input.batch.clear(features_.inputs());
+    for (int j = 0; j < count; ++j) append_sparse_features(observation(j), features_, input.batch);
+    return;
+  }
+  input.dense.resize(features_.inputs(), count);
+  for (int j = 0; j < count; ++j) to_features(observation(j), features_, input.dense, j);
+  if (features_.encoding == Encoding::kGray && input_centre_ != 0)
+    input.dense.array() -= static_cast<nn::Scalar>(input_centre_);
+}
+
 void SvcA2c::act(const Observations& observations, std::span<std::uint8_t> actions) {
   // Acting is prediction, as Keras' predict(): no dropout.
-  nn::Matrix x = to_features(observations);
-  centre(x);
-  last_probabilities_ = actor_.forward(x, nn::Mode::kEval);
+  encode(
+      observations.count, [&](int j) { return observations[j]; }, acting_);
+  last_probabilities_ =
+      with(acting_, [&](const auto& x) { return actor_.forward(x, nn::Mode::kInference); });
   for (int i = 0; i < observations.count; ++i) {
     // Exploration: a uniform move (never STOP, which ends the episode), with probability
     // explore_eps during training and always while the memory warms up.
@@ -79,7 +100,7 @@ void SvcA2c::act(const Observations& observations, std::span<std::uint8_t> actio
       actions[i] = static_cast<std::uint8_t>(
           rng_.below(static_cast<std::uint32_t>(std::min(4, arch_.actions))));
     else
-      actions[i] = sample_categorical(last_probabilities_, i, rng_);
+      actions[i] = choose_action(last_probabilities_, i, rng_, deterministic_);
   }
 }
 
@@ -104,41 +125,46 @@ void SvcA2c::observe(const Transition& t) {
     train_batch();
 }
 
-void SvcA2c::centre(nn::Matrix& x) const {
-  if (input_centre_ != 0) x.array() -= static_cast<nn::Scalar>(input_centre_);
-}
-
 void SvcA2c::train_batch() {
-  ReplayBatch b = memory_.sample(batch_size_, rng_);
-  centre(b.states);
-  centre(b.next_states);
+  const ReplayBatch b = memory_.sample(batch_size_, rng_);
+  encode(
+      batch_size_, [&](int j) { return memory_.state(b.slots[j]); }, states_);
+  encode(
+      batch_size_, [&](int j) { return memory_.next_state(b.slots[j]); }, next_states_);
   const auto n = static_cast<nn::Scalar>(batch_size_);
 
   // Critic: y = r + gamma * Q_target(s', pi_target(s')), y = r at the end.
-  const nn::Matrix next_p = target_actor_.forward(b.next_states, nn::Mode::kEval);
-  const nn::Matrix next_q =
-      vertices_
-          ? (next_p.array() * target_critic_.vertex_values(b.next_states, nn::Mode::kEval).array())
-                .colwise()
-                .sum()
-                .matrix()
-          : target_critic_.forward(b.next_states, next_p, nn::Mode::kEval);
+  const nn::Matrix next_p = with(
+      next_states_, [&](const auto& x) { return target_actor_.forward(x, nn::Mode::kInference); });
+  const nn::Matrix next_q = with(next_states_, [&](const auto& x) -> nn::Matrix {
+    if (vertices_)
+      return (next_p.array() * target_critic_.vertex_values(x, nn::Mode::kInference).array())
+          .colwise()
+          .sum()
+          .matrix();
+    return target_critic_.forward(x, next_p, nn::Mode::kInference);
+  });
   const nn::Matrix y =
       (b.rewards.array() + static_cast<nn::Scalar>(gamma_) * (1 - b.ends.array()) * next_q.array())
           .matrix();
   critic_.zero_grad();
-  const nn::Matrix q = critic_.forward(b.states, b.probabilities, nn::Mode::kTrain);
+  const nn::Matrix q = with(states_, [&](const auto& x) {
+    return critic_.forward(x, b.probabilities, nn::Mode::kTrain);
+  });
   critic_.backward(nn::mse(q, y).grad);
   critic_optimizer_.step(critic_.parameters());
 
   // Actor: ascend Q(s, pi(s)) along the critic's gradient at its probability input.
   actor_.zero_grad();
-  const nn::Matrix p = actor_.forward(b.states, nn::Mode::kTrain);
+  const nn::Matrix p =
+      with(states_, [&](const auto& x) { return actor_.forward(x, nn::Mode::kTrain); });
   nn::Matrix grad_p;
   if (vertices_) {
-    grad_p = critic_.vertex_values(b.states, nn::Mode::kEval) * (-1 / n);
+    grad_p = with(states_,
+                  [&](const auto& x) { return critic_.vertex_values(x, nn::Mode::kInference); }) *
+             (-1 / n);
   } else {
-    critic_.forward(b.states, p, nn::Mode::kEval);
+    with(states_, [&](const auto& x) { return critic_.forward(x, p, nn::Mode::kEval); });
     grad_p = critic_.backward(nn::Matrix::Constant(1, batch_size_, -1 / n));
   }
   if (ent_coef_ > 0) {

@@ -12,10 +12,10 @@ namespace {
 // The state branch the actor and the critic share in shape (not in weights).
 void add_state_layers(nn::Sequential& net, const SvcA2cArchitecture& arch, nn::Rng& rng,
                       std::uint64_t dropout_seed) {
-  net.add<nn::Dropout>(arch.dropout, dropout_seed);
+  if (arch.dropout > 0) net.add<nn::Dropout>(arch.dropout, dropout_seed);
   net.add<nn::Dense>(arch.inputs, arch.hidden1, nn::Init::kHeNormal, rng);
   net.add<nn::ReLU>();
-  net.add<nn::Dropout>(arch.dropout, dropout_seed + 1);
+  if (arch.dropout > 0) net.add<nn::Dropout>(arch.dropout, dropout_seed + 1);
   net.add<nn::Dense>(arch.hidden1, arch.hidden2, nn::Init::kHeNormal, rng);
   net.add<nn::ReLU>();
 }
@@ -39,7 +39,8 @@ SvcA2cCritic::SvcA2cCritic(const SvcA2cArchitecture& arch, nn::Rng& rng, std::ui
   head_.add<nn::Dense>(arch.hidden2, arch.actions, nn::Init::kGlorotUniform, rng);
 }
 
-nn::Matrix SvcA2cCritic::forward(const nn::Matrix& states, const nn::Matrix& probabilities,
+template <class States>
+nn::Matrix SvcA2cCritic::forward(const States& states, const nn::Matrix& probabilities,
                                  nn::Mode mode) {
   probabilities_ = probabilities;
   nn::Matrix merged =
@@ -48,7 +49,8 @@ nn::Matrix SvcA2cCritic::forward(const nn::Matrix& states, const nn::Matrix& pro
   return (q_.array() * probabilities.array()).colwise().sum().matrix();
 }
 
-nn::Matrix SvcA2cCritic::vertex_values(const nn::Matrix& states, nn::Mode mode) {
+template <class States>
+nn::Matrix SvcA2cCritic::vertex_values(const States& states, nn::Mode mode) {
   const Eigen::Index n = states.cols(), actions = head_.output_size();
   const nn::Matrix s = state_branch_.forward(states, mode);
   const nn::Matrix e = action_branch_.forward(nn::Matrix::Identity(actions, actions), mode);
@@ -59,6 +61,11 @@ nn::Matrix SvcA2cCritic::vertex_values(const nn::Matrix& states, nn::Mode mode) 
   for (Eigen::Index a = 0; a < actions; ++a) values.row(a) = q.block(a, a * n, 1, n);
   return values;
 }
+
+template nn::Matrix SvcA2cCritic::forward(const nn::Matrix&, const nn::Matrix&, nn::Mode);
+template nn::Matrix SvcA2cCritic::forward(const nn::SparseBatch&, const nn::Matrix&, nn::Mode);
+template nn::Matrix SvcA2cCritic::vertex_values(const nn::Matrix&, nn::Mode);
+template nn::Matrix SvcA2cCritic::vertex_values(const nn::SparseBatch&, nn::Mode);
 
 nn::Matrix SvcA2cCritic::backward(const nn::Matrix& grad_value) {
   // value_i = sum_a p_ai q_ai: d/dq = p * g, d/dp (direct) = q * g.

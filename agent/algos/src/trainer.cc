@@ -56,7 +56,9 @@ Progress train(Agent& agent, RemoteVectorEnv& env, const TrainOptions& options) 
     if (options.interrupted && options.interrupted->load()) break;
     const Observations obs{current, copies, size};
     agent.act(obs, actions);
-    const Batch& b = env.step(actions);
+    env.send_step(actions);
+    agent.learn();  // while the server steps
+    const Batch& b = env.receive_step();
     where_actions_led(b, size, next);
     for (const Info& ended : b.final_infos) window.add(ended);
     agent.observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
@@ -72,6 +74,7 @@ Progress train(Agent& agent, RemoteVectorEnv& env, const TrainOptions& options) 
       last_report = now;
     }
   }
+  agent.learn();  // what the last step completed
   fill(Clock::now());
   if (options.report) options.report(progress);
   return progress;

@@ -10,7 +10,7 @@ Dropout::Dropout(double rate, std::uint64_t seed) : rate_(rate), rng_(seed) {
 }
 
 Matrix Dropout::forward(const Matrix& x, Mode mode) {
-  if (mode == Mode::kEval || rate_ == 0.0) {
+  if (mode != Mode::kTrain || rate_ == 0.0) {
     mask_.resize(0, 0);
     return x;
   }

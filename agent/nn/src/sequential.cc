@@ -1,5 +1,7 @@
 #include "svc/nn/sequential.h"
 
+#include <stdexcept>
+
 #include "svc/nn/dropout.h"
 #include "svc/nn/gradient.h"
 
@@ -8,6 +10,13 @@ namespace svc::nn {
 Matrix Sequential::forward(const Matrix& x, Mode mode) {
   Matrix h = x;
   for (auto& layer : layers_) h = layer->forward(h, mode);
+  return h;
+}
+
+Matrix Sequential::forward(const SparseBatch& x, Mode mode) {
+  if (layers_.empty()) throw std::invalid_argument("sequential: no layer takes the sparse input");
+  Matrix h = layers_.front()->forward(x, mode);
+  for (std::size_t i = 1; i < layers_.size(); ++i) h = layers_[i]->forward(h, mode);
   return h;
 }
 

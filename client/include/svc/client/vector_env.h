@@ -29,6 +29,11 @@ class RemoteVectorEnv {
   // The result covers all copies in order, whichever servers hold them.
   const Batch& reset(std::optional<std::uint64_t> seed = std::nullopt);
   const Batch& step(std::span<const std::uint8_t> actions);  // steps every server at once
+  // step() in two halves, so the caller can compute while the servers step: send_step()
+  // returns once the requests are sent; receive_step() waits for the replies. Exactly one
+  // receive_step() must follow each send_step().
+  void send_step(std::span<const std::uint8_t> actions);
+  const Batch& receive_step();
   Rendered render(int copy, v1::RenderFormat format = v1::RENDER_FORMAT_PNG);
   void close();
 
@@ -39,12 +44,16 @@ class RemoteVectorEnv {
     int first;  // index of its first copy in the whole
     int count;
   };
+  // Waits out the replies still owed by parts [from, in_flight_), ignoring their errors.
+  void drain(std::size_t from);
+
   std::vector<Part> parts_;
   v1::EnvSpec spec_;
   int num_copies_ = 0;
   std::size_t observation_size_ = 0;
   Batch batch_;
   std::vector<Batch> part_batches_;  // reused from step to step
+  std::size_t in_flight_ = 0;        // parts sent a step and not yet received
 };
 
 }  // namespace svc

@@ -3,13 +3,18 @@
 // n_steps x copies samples with n-step returns (bootstrapped from the critic at the end of
 // the rollout, and also where an episode was truncated: a time limit is not a terminal
 // state), an entropy bonus, a value loss, RMSprop and global gradient-norm clipping.
+// gae_lambda below 1 replaces the n-step returns by generalised advantage estimation.
 //
-// Parameters (SB3's defaults unless noted): n_steps 5, gamma 0.99, lr 7e-4, vf_coef 0.5,
-// ent_coef 0.01 (SB3 0.0; Mnih et al. 0.01), max_grad_norm 0.5, rms_alpha 0.99, rms_eps 1e-5,
-// hidden1 256, hidden2 64 (separate actor and critic MLPs, ReLU), reward_scale 0.1 (rewards
-// are multiplied by it for learning only: a wall costs -1 per dirt cell left, tens of reward
-// units, and would swamp the clipped gradient), with_stop 0 (the four moves, as the random walk),
-// onehot 1 and frames 1 (input: features.h).
+// Speed: the input is the one-hot cell kinds as a sparse batch (features.h), so the first
+// layer adds ~120 weight columns per sample instead of multiplying 605; the update runs in
+// learn(), while the server steps the copies (agent.h).
+//
+// Parameters (SB3's defaults unless noted): n_steps 5, gamma 0.99, gae_lambda 1, lr 7e-4,
+// vf_coef 0.5, ent_coef 0.01 (SB3 0.0; Mnih et al. 0.01), max_grad_norm 0.5, rms_alpha 0.99,
+// rms_eps 1e-5, hidden1 256, hidden2 64 (separate actor and critic MLPs, ReLU), reward_scale
+// 0.1 (rewards are multiplied by it for learning only: a wall costs -1 per dirt cell left,
+// tens of reward units, and would swamp the clipped gradient), with_stop 0 (the four moves, as
+// the random walk), frames 1 (input: features.h; a2c always takes the one-hot encoding).
 #pragma once
 
 #include <vector>
@@ -20,6 +25,7 @@
 #include "svc/nn/rmsprop.h"
 #include "svc/nn/rng.h"
 #include "svc/nn/sequential.h"
+#include "svc/nn/sparse.h"
 
 namespace svc::agent {
 
@@ -29,8 +35,10 @@ class A2c : public Agent {
   std::string_view algorithm() const override { return "a2c"; }
   void act(const Observations& observations, std::span<std::uint8_t> actions) override;
   void observe(const Transition& transition) override;
+  void learn() override;
   bool learns() const override { return true; }
   void set_training(bool training) override { training_ = training; }
+  void set_deterministic(bool deterministic) override { deterministic_ = deterministic; }
   std::uint64_t updates() const override { return updates_; }
   void save(nn::CheckpointWriter& writer) override;
   void load(const nn::CheckpointReader& reader) override;
@@ -39,21 +47,23 @@ class A2c : public Agent {
   void update();
 
   int n_steps_;
-  double gamma_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
+  double gamma_, gae_lambda_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
   nn::Sequential actor_, critic_;
   nn::RmsProp optimizer_;
   nn::Rng rng_;
   FeatureSpec features_;
-  bool training_ = true;
+  bool training_ = true, deterministic_ = false;
   std::uint64_t updates_ = 0;
+  nn::SparseBatch acting_;  // act()'s input, reused from step to step
 
-  // The rollout so far: per step, the copies' inputs, actions, rewards, flags and next inputs.
-  struct Step {
-    nn::Matrix states, next_states;
-    std::vector<std::uint8_t> actions, terminated, truncated;
-    std::vector<float> rewards;
-  };
-  std::vector<Step> rollout_;
+  // The rollout so far, sample k = t * copies + i. `bootstrap` holds the next observations
+  // whose values the returns need - truncated copies' final observations and, at the last
+  // step, every copy's - and bootstrap_samples the samples they belong to.
+  int steps_ = 0, copies_ = 0;
+  nn::SparseBatch states_, bootstrap_;
+  std::vector<int> bootstrap_samples_;
+  std::vector<std::uint8_t> actions_, terminated_, truncated_;
+  std::vector<float> rewards_;
 };
 
 }  // namespace svc::agent

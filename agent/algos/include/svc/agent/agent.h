@@ -65,6 +65,16 @@ class Agent {
   virtual void act(const Observations& observations, std::span<std::uint8_t> actions) = 0;
   // Called after every step with the step's outcome, in training and evaluation alike.
   virtual void observe(const Transition& /*transition*/) {}
+  // The learner's heavy work (its gradient updates), which the training loop calls while the
+  // server steps the environment: between act() and the next observe(). An agent that
+  // learns inside observe() need not override it. Its update then trails act() by one step
+  // (the actions of the step in flight came from the weights before it), as in any
+  // pipelined actor-learner.
+  virtual void learn() {}
+
+  // Evaluation with the most likely action instead of a sample (argmax); agents without a
+  // distribution over actions (random, greedy) ignore it.
+  virtual void set_deterministic(bool /*deterministic*/) {}
 
   // A learner learns from observe() only in training mode; evaluation freezes it.
   virtual bool learns() const { return false; }

@@ -14,6 +14,7 @@
 
 #include "svc/agent/agent.h"
 #include "svc/nn/scalar.h"
+#include "svc/nn/sparse.h"
 
 namespace svc::agent {
 
@@ -30,6 +31,14 @@ struct FeatureSpec {
 nn::Matrix to_features(const Observations& observations, const FeatureSpec& spec);
 void to_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
                  nn::Matrix& out, Eigen::Index column);
+
+// The one-hot encoding as a sparse batch (one column per copy, the same inputs as above):
+// the first layer then adds one weight column per visible cell instead of a dense product.
+void to_sparse_features(const Observations& observations, const FeatureSpec& spec,
+                        nn::SparseBatch& out);
+// Appends one observation's column to `out`.
+void append_sparse_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
+                            nn::SparseBatch& out);
 
 // The grey encoding of all bytes (SVC-A2C's input).
 nn::Matrix to_features(const Observations& observations);

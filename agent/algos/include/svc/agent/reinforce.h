@@ -1,17 +1,21 @@
 // REINFORCE with a learned baseline (Sutton & Barto, 2nd ed., section 13.4): Monte-Carlo
-// returns G_t of whole episodes, the policy moved along (G_t - v(s_t)) grad log pi(a_t|s_t)
-// and the state-value baseline v regressed on G_t. Updates are batched: once the finished
-// episodes hold batch_steps samples, one Adam step for each network. (The book's gamma^t
-// factor is left out, as practical implementations do; with gamma 0.99 and short episodes it
-// changes little.) An episode cut by the time limit is completed with v(s_T) of its last
-// state, since the limit is not part of the task.
+// returns G_t, the policy moved along (G_t - v(s_t)) grad log pi(a_t|s_t) and the
+// state-value baseline v regressed on G_t. (The book's gamma^t factor is left out, as
+// practical implementations do.) An episode cut by the time limit is completed with v(s_T)
+// of its last state, since the limit is not part of the task.
 //
-// The advantages of a batch are normalised to mean 0 and deviation 1 (normalize_advantage).
+// Bounded memory, many updates: a step's return is final once its episode has ended or
+// `horizon` later rewards are known - then the rest, weighted gamma^horizon (4e-5 for 0.99
+// and 1000), is completed with the baseline's value. Each copy therefore keeps at most
+// 2 x horizon steps, whatever the episode length, and finished samples wait in a pool that
+// learn() trains on one mini-batch of batch_steps at a time (one Adam step for each
+// network), while the server steps. The advantages of a mini-batch are normalised to mean 0
+// and deviation 1 (normalize_advantage).
 //
-// Parameters: gamma 0.99, policy_lr 1e-3, value_lr 1e-3, batch_steps 512, hidden1 256,
-// hidden2 64, ent_coef 0.01, reward_scale 0.1 (learning only, as in a2c), max_grad_norm 1,
-// normalize_advantage 1, with_stop 0 (the four moves, as the random walk), onehot 1 and frames 1
-// (input encoding: features.h).
+// Parameters: gamma 0.99, horizon 1000, policy_lr 1e-3, value_lr 1e-3, batch_steps 512,
+// hidden1 256, hidden2 64, ent_coef 0.01, reward_scale 0.1 (learning only, as in a2c),
+// max_grad_norm 1, normalize_advantage 1, with_stop 0 (the four moves, as the random walk),
+// frames 1 (the one-hot input of features.h).
 #pragma once
 
 #include <vector>
@@ -22,6 +26,7 @@
 #include "svc/nn/adam.h"
 #include "svc/nn/rng.h"
 #include "svc/nn/sequential.h"
+#include "svc/nn/sparse.h"
 
 namespace svc::agent {
 
@@ -31,38 +36,56 @@ class Reinforce : public Agent {
   std::string_view algorithm() const override { return "reinforce"; }
   void act(const Observations& observations, std::span<std::uint8_t> actions) override;
   void observe(const Transition& transition) override;
+  void learn() override;
   bool learns() const override { return true; }
   void set_training(bool training) override { training_ = training; }
+  void set_deterministic(bool deterministic) override { deterministic_ = deterministic; }
   std::uint64_t updates() const override { return updates_; }
   void save(nn::CheckpointWriter& writer) override;
   void load(const nn::CheckpointReader& reader) override;
 
+  // Steps held for the returns not yet final, over all copies (bounded by 2 x horizon each).
+  std::size_t pending_steps() const;
+  // The final returns of the samples waiting for a mini-batch, oldest first.
+  std::span<const nn::Scalar> waiting_returns() const;
+  // The baseline's estimate v(s) of one observation.
+  double value(std::span<const std::uint8_t> observation);
+
  private:
-  void finish_episode(int copy, double bootstrap);
+  // The steps of one copy's episode whose returns are not final yet.
+  struct Pending {
+    std::vector<std::uint8_t> observations;  // observation_size_ bytes per step
+    std::vector<std::uint8_t> actions;
+    std::vector<float> rewards;
+  };
+  // Moves the first `count` steps of `p` to the pool, their returns completed by
+  // `bootstrap` after the last of p's steps.
+  void finish(Pending& p, std::size_t count, double bootstrap);
   void update();
 
   double gamma_, ent_coef_, reward_scale_, max_grad_norm_;
-  int batch_steps_;
+  int horizon_, batch_steps_;
   bool normalize_;
   nn::Sequential policy_, value_;
   nn::Adam policy_optimizer_, value_optimizer_;
   nn::Rng rng_;
   FeatureSpec features_;
-  bool training_ = true;
-  std::uint64_t updates_ = 0;
-
-  // The episode in progress of each copy.
-  struct Episode {
-    std::vector<std::vector<std::uint8_t>> observations;
-    std::vector<std::uint8_t> actions;
-    std::vector<float> rewards;
-  };
-  std::vector<Episode> episodes_;
-  // Finished episodes waiting for the next update: observation bytes, actions, returns.
-  std::vector<std::uint8_t> batch_observations_;
-  std::vector<std::uint8_t> batch_actions_;
-  std::vector<nn::Scalar> batch_returns_;
   std::size_t observation_size_;
+  bool training_ = true, deterministic_ = false;
+  std::uint64_t updates_ = 0;
+  nn::SparseBatch acting_, one_;
+
+  std::vector<Pending> pending_;
+  // Samples with final returns, waiting for a mini-batch: observations, actions, returns;
+  // the first `head` of them are used already.
+  struct Pool {
+    std::vector<std::uint8_t> observations, actions;
+    std::vector<nn::Scalar> returns;
+    std::size_t head = 0;
+    std::size_t size() const { return returns.size() - head; }
+    void drop_used(std::size_t observation_size);
+  } pool_;
+  std::size_t pool_limit() const;
 };
 
 }  // namespace svc::agent

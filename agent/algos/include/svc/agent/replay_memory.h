@@ -12,9 +12,12 @@
 
 namespace svc::agent {
 
+// A sample of the memory: the slots drawn (their observations through state() and
+// next_state()), and their action inputs, rewards and ends, one column per sample.
 struct ReplayBatch {
-  nn::Matrix states, probabilities, next_states;  // one column per sample
-  nn::Matrix rewards, ends;                       // 1 x batch
+  std::vector<std::size_t> slots;
+  nn::Matrix probabilities;  // actions x batch
+  nn::Matrix rewards, ends;  // 1 x batch
 };
 
 class ReplayMemory {
@@ -25,6 +28,14 @@ class ReplayMemory {
             float reward, std::span<const std::uint8_t> next_state, bool end);
   // `batch_size` tuples drawn uniformly with replacement; the memory must not be empty.
   ReplayBatch sample(int batch_size, nn::Rng& rng) const;
+
+  // The observation bytes of a slot, as pushed.
+  std::span<const std::uint8_t> state(std::size_t slot) const {
+    return {states_.data() + slot * observation_size_, observation_size_};
+  }
+  std::span<const std::uint8_t> next_state(std::size_t slot) const {
+    return {next_states_.data() + slot * observation_size_, observation_size_};
+  }
 
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return capacity_; }

@@ -30,6 +30,10 @@
 //   the memory holds `warmup` tuples, so the critic sees every action before the actor moves;
 //   without it the critic's initial bias picks one direction and the actor follows it.
 // - ent_coef 0.03 [0]: an entropy bonus on the actor against the same collapse.
+// - onehot 1 [0], frames 1: the newest frame's cell kinds, one-hot (features.h), instead of
+//   the four grey frames: on grey levels dirt (150) lies between robot (76) and visited
+//   (226) and a network must carve it out before it sees a goal. With dropout 0 the input
+//   is sparse and the first layer adds one weight column per visible cell.
 // Others: gamma 0.95, actor_lr 1e-4, critic_lr 1e-3 (Adam, as Keras' default optimiser),
 // tau 0.01, batch 32, memory 50000, train_every 1 (vector steps per batch), dropout 0.4,
 // reward_scale 0.1. The learning test trains with dropout 0 and actor_lr 3e-4: the paper's
@@ -40,6 +44,7 @@
 #include <vector>
 
 #include "svc/agent/agent.h"
+#include "svc/agent/features.h"
 #include "svc/agent/registry.h"
 #include "svc/agent/replay_memory.h"
 #include "svc/agent/svc_a2c_networks.h"
@@ -58,13 +63,26 @@ class SvcA2c : public Agent {
 
   bool learns() const override { return true; }
   void set_training(bool training) override { training_ = training; }
+  void set_deterministic(bool deterministic) override { deterministic_ = deterministic; }
   std::uint64_t updates() const override { return updates_; }
   void save(nn::CheckpointWriter& writer) override;
   void load(const nn::CheckpointReader& reader) override;
 
  private:
+  // The networks' input for a batch of observations: sparse one-hot, or dense (grey
+  // levels, centred; or one-hot through the input dropout).
+  struct Input {
+    bool sparse = false;
+    nn::Matrix dense;
+    nn::SparseBatch batch;
+  };
+  template <class Observation>
+  void encode(int count, Observation observation, Input& input) const;
+  template <class F>
+  static nn::Matrix with(const Input& input, F&& f) {
+    return input.sparse ? f(input.batch) : f(input.dense);
+  }
   void train_batch();
-  void centre(nn::Matrix& features) const;
 
   SvcA2cArchitecture arch_;
   double gamma_, tau_, ent_coef_, reward_scale_;
@@ -73,12 +91,15 @@ class SvcA2c : public Agent {
   bool vertices_;
   double explore_eps_, input_centre_;
   nn::Rng rng_;
+  FeatureSpec features_;
+  bool sparse_;
   nn::Sequential actor_, target_actor_;
   SvcA2cCritic critic_, target_critic_;
   nn::Adam actor_optimizer_, critic_optimizer_;
   ReplayMemory memory_;
-  nn::Matrix last_probabilities_;  // of the last act(), one column per copy
-  bool training_ = true;
+  nn::Matrix last_probabilities_;        // of the last act(), one column per copy
+  Input acting_, states_, next_states_;  // reused from call to call
+  bool training_ = true, deterministic_ = false;
   std::uint64_t updates_ = 0, vector_steps_ = 0;
 };
 

@@ -5,6 +5,9 @@
 // Critic: state -> dropout 0.4 -> dense 512 ReLU -> dropout 0.4 -> dense 32 ReLU  --+
 //         probabilities ("input_120") -> dense 32 sigmoid ---------------------- add --> dense 5
 //
+// Dropout 0 leaves the dropout layers out, so that the first layer is a Dense one that also
+// takes sparse (one-hot) input.
+//
 // Two choices the paper leaves open, made here:
 // - The merge is an element-wise sum. Both branches end in 32 units, and the Keras
 //   actor-critic tutorial the paper follows merges its state and action branches with
@@ -41,11 +44,14 @@ class SvcA2cCritic {
  public:
   SvcA2cCritic(const SvcA2cArchitecture& arch, nn::Rng& rng, std::uint64_t dropout_seed);
 
-  // Q(s, p) for each column: states (inputs x N), probabilities (actions x N) -> 1 x N.
-  nn::Matrix forward(const nn::Matrix& states, const nn::Matrix& probabilities, nn::Mode mode);
+  // Q(s, p) for each column: states (inputs x N, dense or sparse), probabilities
+  // (actions x N) -> 1 x N.
+  template <class States>
+  nn::Matrix forward(const States& states, const nn::Matrix& probabilities, nn::Mode mode);
   // Q(s, e_a) for every action a at once (actions x N): the value of each simplex vertex,
   // the executed one-hot action a. Prediction only (no backward); the state branch runs once.
-  nn::Matrix vertex_values(const nn::Matrix& states, nn::Mode mode);
+  template <class States>
+  nn::Matrix vertex_values(const States& states, nn::Mode mode);
   // The per-action values q(s, .) of the last forward (actions x N).
   const nn::Matrix& action_values() const { return q_; }
   // Adds the parameter gradients of d(sum_i g_i Q_i) and returns its gradient with respect to

@@ -3,6 +3,7 @@
 
 #include "svc/nn/init.h"
 #include "svc/nn/layer.h"
+#include "svc/nn/saved_batch.h"
 
 namespace svc::nn {
 
@@ -11,6 +12,9 @@ class Dense : public Layer {
   Dense(int inputs, int outputs, Init init, Rng& rng);
 
   Matrix forward(const Matrix& x, Mode mode) override;
+  // W x + b over the stored entries only; backward() then adds to the touched weight
+  // columns only and gives no input gradient (a sparse input is data, not a layer's output).
+  Matrix forward(const SparseBatch& x, Mode mode) override;
   Matrix backward(const Matrix& grad_out, bool need_input_grad = true) override;
   std::vector<Parameter> parameters() override;
   std::string describe() const override;
@@ -22,7 +26,13 @@ class Dense : public Layer {
  private:
   Matrix weight_, bias_;  // outputs x inputs, outputs x 1
   Matrix weight_grad_, bias_grad_;
-  Matrix input_;
+  SavedBatch input_;
+  // The last sparse input by input row (compressed rows): the samples and values of row r
+  // are at [row_start_[r], row_start_[r + 1]). Visiting each weight column once for the whole
+  // batch keeps it in cache, where a sample-by-sample walk would fetch it for every sample.
+  std::vector<int> row_start_, row_samples_;
+  std::vector<Scalar> row_values_;
+  bool input_is_sparse_ = false;
 };
 
 }  // namespace svc::nn

@@ -6,11 +6,14 @@
 #include <vector>
 
 #include "svc/nn/scalar.h"
+#include "svc/nn/sparse.h"
 
 namespace svc::nn {
 
 // Dropout is the only layer that behaves differently: active in training, identity in eval.
-enum class Mode { kTrain, kEval };
+// kInference is eval that keeps nothing for a backward pass (acting, bootstrap values): no
+// copy of each layer's input per call.
+enum class Mode { kTrain, kEval, kInference };
 
 // A learned tensor and its gradient, both owned by the layer.
 struct Parameter {
@@ -23,6 +26,8 @@ class Layer {
  public:
   virtual ~Layer() = default;
   virtual Matrix forward(const Matrix& x, Mode mode) = 0;
+  // The same for a sparse batch; only a first layer with weights (Dense) takes one.
+  virtual Matrix forward(const SparseBatch& x, Mode mode);
   // `need_input_grad` false lets the first layer skip the largest product of a backward pass.
   virtual Matrix backward(const Matrix& grad_out, bool need_input_grad = true) = 0;
   virtual std::vector<Parameter> parameters() { return {}; }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "svc/nn/layer.h"
+#include "svc/nn/saved_batch.h"
 
 namespace svc::nn {
 
@@ -12,7 +13,7 @@ class ReLU : public Layer {
   std::string describe() const override { return "relu"; }
 
  private:
-  Matrix input_;
+  SavedBatch input_;
 };
 
 }  // namespace svc::nn

@@ -25,6 +25,8 @@ class Sequential {
   }
 
   Matrix forward(const Matrix& x, Mode mode);
+  // The first layer must take sparse input (Dense); backward() then gives no input gradient.
+  Matrix forward(const SparseBatch& x, Mode mode);
   Matrix backward(const Matrix& grad_out, bool need_input_grad = true);
   std::vector<Parameter> parameters();
   void zero_grad();

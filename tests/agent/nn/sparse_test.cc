@@ -1,0 +1,88 @@
+// A sparse batch through the first layer gives what its dense equivalent gives, forward and
+// backward; the agents rely on it for every step they take.
+#include "svc/nn/sparse.h"
+
+#include <catch2/catch.hpp>
+
+#include "gradient_check.h"
+#include "svc/nn/dense.h"
+#include "svc/nn/mlp.h"
+
+using namespace svc::nn;
+using svc::nn::test::random_matrix;
+
+namespace {
+
+// Three columns of 7 inputs: a one-hot-like column, one with other values, an empty one.
+SparseBatch example() {
+  SparseBatch x(7);
+  x.add(0);
+  x.add(3);
+  x.add(6);
+  x.end_column();
+  x.add(2, Scalar(0.5));
+  x.add(5, Scalar(-2));
+  x.end_column();
+  x.end_column();
+  return x;
+}
+
+}  // namespace
+
+TEST_CASE("A sparse batch holds its columns") {
+  const SparseBatch x = example();
+  REQUIRE(x.rows() == 7);
+  REQUIRE(x.cols() == 3);
+  REQUIRE(x.nonzeros() == 5);
+  Matrix d = Matrix::Zero(7, 3);
+  d(0, 0) = d(3, 0) = d(6, 0) = 1;
+  d(2, 1) = 0.5;
+  d(5, 1) = -2;
+  REQUIRE(x.to_dense() == d);
+
+  SparseBatch both = example();
+  both.append(example());
+  REQUIRE(both.cols() == 6);
+  REQUIRE(both.to_dense().rightCols(3) == d);
+  REQUIRE_THROWS_AS(both.append(SparseBatch(8)), std::invalid_argument);
+}
+
+TEST_CASE("Dense on a sparse batch: the same output and weight gradients as on its dense form") {
+  Rng rng(5);
+  Dense sparse_layer(7, 4, Init::kHeNormal, rng);
+  Dense dense_layer = sparse_layer;  // the same weights
+  const SparseBatch x = example();
+  const Matrix y_sparse = sparse_layer.forward(x, Mode::kTrain);
+  const Matrix y_dense = dense_layer.forward(x.to_dense(), Mode::kTrain);
+  REQUIRE(y_sparse.isApprox(y_dense, 1e-12));
+
+  const Matrix g = random_matrix(4, 3, rng);
+  sparse_layer.parameters()[0].grad->setZero();
+  dense_layer.parameters()[0].grad->setZero();
+  sparse_layer.backward(g, /*need_input_grad=*/false);
+  dense_layer.backward(g, /*need_input_grad=*/false);
+  for (std::size_t p = 0; p < 2; ++p) {
+    CAPTURE(p);
+    REQUIRE(sparse_layer.parameters()[p].grad->isApprox(*dense_layer.parameters()[p].grad, 1e-12));
+  }
+  // The input of a sparse batch is data: asking for its gradient is a programming error.
+  sparse_layer.forward(x, Mode::kTrain);
+  REQUIRE_THROWS_AS(sparse_layer.backward(g, true), std::logic_error);
+}
+
+TEST_CASE("A network takes a sparse batch through its first layer") {
+  Rng rng(6);
+  Sequential net = make_mlp(7, {8, 5}, 3, rng);
+  const SparseBatch x = example();
+  REQUIRE(net.forward(x, Mode::kEval).isApprox(net.forward(x.to_dense(), Mode::kEval), 1e-12));
+}
+
+TEST_CASE("A sparse batch of the wrong size or with an index out of range is refused") {
+  Rng rng(7);
+  Dense layer(6, 2, Init::kHeNormal, rng);
+  REQUIRE_THROWS_AS(layer.forward(example(), Mode::kEval), std::invalid_argument);
+  SparseBatch bad(6);
+  bad.add(6);
+  bad.end_column();
+  REQUIRE_THROWS_AS(layer.forward(bad, Mode::kEval), std::invalid_argument);
+}
