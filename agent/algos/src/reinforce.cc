@@ -33,7 +33,7 @@ Reinforce::Reinforce(AgentOptions& o)
       horizon_(o.parameters.integer("horizon", 1000)),
       batch_steps_(o.parameters.integer("batch_steps", 512)),
       normalize_(o.parameters.integer("normalize_advantage", 1) != 0),
-      policy_optimizer_({.learning_rate = o.parameters.number("policy_lr", 1e-3)}),
+      policy_optimizer_({.learning_rate = o.parameters.number("policy_lr", 2.5e-4)}),
       value_optimizer_({.learning_rate = o.parameters.number("value_lr", 1e-3)}),
       rng_(o.seed),
       features_(one_hot_features(o)),
@@ -92,15 +92,6 @@ std::size_t Reinforce::pool_limit() const {
          static_cast<std::size_t>(batch_steps_);
 }
 
-void Reinforce::Pool::drop_used(std::size_t observation_size) {
-  if (head < returns.size() / 2) return;  // compact once half of it is used
-  observations.erase(observations.begin(),
-                     observations.begin() + static_cast<std::ptrdiff_t>(head * observation_size));
-  actions.erase(actions.begin(), actions.begin() + static_cast<std::ptrdiff_t>(head));
-  returns.erase(returns.begin(), returns.begin() + static_cast<std::ptrdiff_t>(head));
-  head = 0;
-}
-
 void Reinforce::finish(Pending& p, std::size_t count, double bootstrap) {
   const std::vector<nn::Scalar> g = discounted_returns(p.rewards, gamma_, bootstrap);
   const auto bytes = static_cast<std::ptrdiff_t>(count * observation_size_);
@@ -115,7 +106,7 @@ void Reinforce::finish(Pending& p, std::size_t count, double bootstrap) {
 }
 
 std::span<const nn::Scalar> Reinforce::waiting_returns() const {
-  return std::span<const nn::Scalar>(pool_.returns).subspan(pool_.head);
+  return pool_.returns;
 }
 
 std::size_t Reinforce::pending_steps() const {
@@ -133,15 +124,22 @@ void Reinforce::update() {
   nn::SparseBatch states(features_.inputs());
   std::vector<std::uint8_t> actions(static_cast<std::size_t>(n));
   nn::Matrix g(1, n);
-  for (int k = 0; k < n; ++k, ++pool_.head) {
-    append_sparse_features(
-        std::span<const std::uint8_t>(pool_.observations.data() + pool_.head * observation_size_,
-                                      observation_size_),
-        features_, states);
-    actions[static_cast<std::size_t>(k)] = pool_.actions[pool_.head];
-    g(0, k) = pool_.returns[pool_.head];
+  for (int k = 0; k < n; ++k) {
+    // Take a random sample out of the pool; the last one fills its place.
+    const std::size_t last = pool_.size() - 1;
+    const std::size_t r = rng_.below(static_cast<std::uint32_t>(pool_.size()));
+    std::uint8_t* obs = pool_.observations.data() + r * observation_size_;
+    append_sparse_features(std::span<const std::uint8_t>(obs, observation_size_), features_,
+                           states);
+    actions[static_cast<std::size_t>(k)] = pool_.actions[r];
+    g(0, k) = pool_.returns[r];
+    std::copy_n(pool_.observations.data() + last * observation_size_, observation_size_, obs);
+    pool_.actions[r] = pool_.actions[last];
+    pool_.returns[r] = pool_.returns[last];
+    pool_.observations.resize(last * observation_size_);
+    pool_.actions.pop_back();
+    pool_.returns.pop_back();
   }
-  pool_.drop_used(observation_size_);
 
   value_.zero_grad();
   const nn::Matrix v = value_.forward(states, nn::Mode::kTrain);

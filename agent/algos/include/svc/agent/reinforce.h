@@ -12,7 +12,9 @@
 // network), while the server steps. The advantages of a mini-batch are normalised to mean 0
 // and deviation 1 (normalize_advantage).
 //
-// Parameters: gamma 0.99, horizon 1000, policy_lr 1e-3, value_lr 1e-3, batch_steps 512,
+// Parameters: gamma 0.99, horizon 1000, policy_lr 2.5e-4 (a quarter of the whole-batch
+// REINFORCE's 1e-3: several mini-batches now follow one another on the same episodes),
+// value_lr 1e-3, batch_steps 512,
 // hidden1 256, hidden2 64, ent_coef 0.01, reward_scale 0.1 (learning only, as in a2c),
 // max_grad_norm 1, normalize_advantage 1, with_stop 0 (the four moves, as the random walk),
 // frames 1 (the one-hot input of features.h).
@@ -76,14 +78,11 @@ class Reinforce : public Agent {
   nn::SparseBatch acting_, one_;
 
   std::vector<Pending> pending_;
-  // Samples with final returns, waiting for a mini-batch: observations, actions, returns;
-  // the first `head` of them are used already.
+  // Samples with final returns, waiting for a mini-batch: observations, actions, returns.
   struct Pool {
     std::vector<std::uint8_t> observations, actions;
     std::vector<nn::Scalar> returns;
-    std::size_t head = 0;
-    std::size_t size() const { return returns.size() - head; }
-    void drop_used(std::size_t observation_size);
+    std::size_t size() const { return returns.size(); }
   } pool_;
   std::size_t pool_limit() const;
 };
