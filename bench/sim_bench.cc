@@ -1,6 +1,8 @@
 // Simulator throughput on the paper's 100x100 map: single-env steps/s with the default
-// observation computed every step, reset time, and vector-env steps/s. Random moves in
-// `collision: bump` mode, so a random walk is not ended by its first wall.
+// observation computed every step, reset time, and vector-env steps/s; then the same single-env
+// figures with the memory observation (issue 10), for a random walk and for straight runs,
+// which see new cells more often. Random moves in `collision: bump` mode, so a random walk is
+// not ended by its first wall.
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -26,11 +28,32 @@ std::vector<std::uint8_t> random_moves(std::size_t n, std::uint64_t seed) {
   return moves;
 }
 
+// Runs of one direction, 1..8 moves long: a walk that keeps reaching unexplored cells.
+std::vector<std::uint8_t> straight_runs(std::size_t n, std::uint64_t seed) {
+  svc::sim::Random rng(seed);
+  std::vector<std::uint8_t> moves(n);
+  for (std::size_t i = 0; i < n;) {
+    const auto direction = static_cast<std::uint8_t>(rng.below(4));
+    for (std::uint32_t k = rng.below(8) + 1; k > 0 && i < n; --k) moves[i++] = direction;
+  }
+  return moves;
+}
+
 svc::sim::Config bench_config() {
   svc::sim::Config config;  // SPEC.md defaults: 100x100 paper map, gray 4x11x11
   config.collision = svc::sim::Collision::kBump;
   return config;
 }
+
+struct SingleEnvFigures {
+  double steps_per_s = 0;
+  double reset_us = 0;
+};
+
+// One environment stepped `steps` times (reset when an episode ends), then `resets` resets.
+SingleEnvFigures measure_single(const svc::sim::Config& config,
+                                const std::vector<std::uint8_t>& moves, std::uint64_t steps,
+                                int n_resets, const char* label);
 
 // Keeps the optimiser from dropping the work.
 volatile std::uint64_t sink = 0;
@@ -43,33 +66,20 @@ int main(int argc, char** argv) {
   const auto moves = random_moves(1 << 20, 7);
   const std::size_t mask = moves.size() - 1;
 
-  // Single environment.
-  svc::sim::Env env(config, 1);
-  env.reset();
-  const auto steps = static_cast<std::uint64_t>(20'000'000 * scale);
-  std::uint64_t resets = 0;
-  auto t0 = Clock::now();
-  for (std::uint64_t i = 0; i < steps; ++i) {
-    const auto out = env.step(moves[i & mask]);
-    if (out.terminated || out.truncated) {
-      env.reset();
-      ++resets;
-    }
-  }
-  const double step_s = seconds_since(t0);
-  sink = sink + env.observation()[0];
-  const double steps_per_s = steps / step_s;
-  std::printf("single env: %llu steps (%llu resets) in %.3f s = %.2f M steps/s (obs %zu bytes)\n",
-              static_cast<unsigned long long>(steps), static_cast<unsigned long long>(resets),
-              step_s, steps_per_s / 1e6, env.observation_size());
+  const SingleEnvFigures gray =
+      measure_single(config, moves, static_cast<std::uint64_t>(20'000'000 * scale),
+                     static_cast<int>(20'000 * scale) + 1, "single env");
+  const double steps_per_s = gray.steps_per_s;
+  const double reset_us = gray.reset_us;
 
-  // Reset.
-  const int n_resets = static_cast<int>(20'000 * scale) + 1;
-  t0 = Clock::now();
-  for (int i = 0; i < n_resets; ++i) env.reset();
-  const double reset_us = seconds_since(t0) / n_resets * 1e6;
-  sink = sink + env.stats().initial_dirt;
-  std::printf("reset: %d resets, %.2f us each (100x100 paper map)\n", n_resets, reset_us);
+  svc::sim::Config memory_config = config;
+  memory_config.observation = svc::sim::ObservationMode::kMemory;  // memory_levels 4: 26x11x11
+  const SingleEnvFigures memory =
+      measure_single(memory_config, moves, static_cast<std::uint64_t>(10'000'000 * scale),
+                     static_cast<int>(10'000 * scale) + 1, "memory, random walk");
+  const SingleEnvFigures memory_runs =
+      measure_single(memory_config, straight_runs(moves.size(), 8),
+                     static_cast<std::uint64_t>(10'000'000 * scale), 1, "memory, straight runs");
 
   // Vector environments; resets (next_step autoreset) included.
   std::string json_vec;
@@ -80,7 +90,7 @@ int main(int argc, char** argv) {
     const auto calls = static_cast<std::uint64_t>(20'000'000 * scale / n);
     std::vector<std::uint8_t> actions(n);
     std::uint64_t k = 0;
-    t0 = Clock::now();
+    const auto t0 = Clock::now();
     for (std::uint64_t c = 0; c < calls; ++c) {
       for (auto& a : actions) a = moves[k++ & mask];
       vec.step(actions);
@@ -93,7 +103,48 @@ int main(int argc, char** argv) {
     if (n == 256) vec256 = per_s;
   }
   (void)vec256;
-  std::printf("{\"steps_per_s\": %.0f, \"reset_us\": %.2f%s}\n", steps_per_s, reset_us,
-              json_vec.c_str());
+  std::printf(
+      "{\"steps_per_s\": %.0f, \"reset_us\": %.2f%s, \"memory_steps_per_s\": %.0f, "
+      "\"memory_reset_us\": %.2f, \"memory_runs_steps_per_s\": %.0f}\n",
+      steps_per_s, reset_us, json_vec.c_str(), memory.steps_per_s, memory.reset_us,
+      memory_runs.steps_per_s);
   return 0;
 }
+
+namespace {
+
+SingleEnvFigures measure_single(const svc::sim::Config& config,
+                                const std::vector<std::uint8_t>& moves, std::uint64_t steps,
+                                int n_resets, const char* label) {
+  const std::size_t mask = moves.size() - 1;
+  svc::sim::Env env(config, 1);
+  env.reset();
+  std::uint64_t resets = 0;
+  auto t0 = Clock::now();
+  for (std::uint64_t i = 0; i < steps; ++i) {
+    const auto out = env.step(moves[i & mask]);
+    if (out.terminated || out.truncated) {
+      env.reset();
+      ++resets;
+    }
+  }
+  const double step_s = seconds_since(t0);
+  sink = sink + env.observation()[0];
+  SingleEnvFigures f;
+  f.steps_per_s = steps / step_s;
+  std::printf("%s: %llu steps (%llu resets) in %.3f s = %.2f M steps/s (obs %zu bytes)\n", label,
+              static_cast<unsigned long long>(steps), static_cast<unsigned long long>(resets),
+              step_s, f.steps_per_s / 1e6, env.observation_size());
+
+  t0 = Clock::now();
+  for (int i = 0; i < n_resets; ++i) env.reset();
+  f.reset_us = seconds_since(t0) / n_resets * 1e6;
+  sink = sink + env.stats().initial_dirt;
+  if (n_resets > 1) {
+    std::printf("%s reset: %d resets, %.2f us each (100x100 paper map)\n", label, n_resets,
+                f.reset_us);
+  }
+  return f;
+}
+
+}  // namespace

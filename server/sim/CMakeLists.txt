@@ -11,6 +11,9 @@ add_library(svc_sim STATIC
   src/map_file.cc
   src/world.cc
   src/sensor.cc
+  src/explored_map.cc
+  src/block_grid.cc
+  src/memory_observation.cc
   src/env.cc
   src/vector_env.cc
   src/render.cc

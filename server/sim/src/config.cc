@@ -93,9 +93,10 @@ const std::vector<Field>& field_table() {
       double_field<&Config::paper_heavy_above>("paper_heavy_above", "paper: z above is HEAVY"),
       int_field<&Config::view_radius>("view_radius", "sensor cells each way, 1..32"),
       int_field<&Config::frames>("frames", "stacked frames, 1..16"),
-      {{"observation", "gray, rgb or cells"},
+      {{"observation", "gray, rgb, cells or memory"},
        [](Config& c, std::string_view v) { c.observation = parse_observation(v); },
        [](const Config& c) { return std::string(to_string(c.observation)); }},
+      int_field<&Config::memory_levels>("memory_levels", "memory observation: scales, 1..5"),
       int_field<&Config::max_steps>("max_steps", "steps before truncation, >= 1"),
       {{"collision", "terminate or bump"},
        [](Config& c, std::string_view v) { c.collision = parse_collision(v); },
@@ -133,6 +134,7 @@ void Config::validate() const {
   }
   require_range("view_radius", view_radius, 1, kMaxViewRadius);
   require_range("frames", frames, 1, kMaxFrames);
+  require_range("memory_levels", memory_levels, 1, kMaxMemoryLevels);
   require_range("max_steps", max_steps, 1, INT32_MAX);
   require_range("cell_px", cell_px, 1, kMaxCellPx);
   const std::pair<std::string_view, double> reals[] = {
@@ -178,6 +180,7 @@ const std::vector<Config::FieldInfo>& Config::fields() {
 std::vector<int> Config::observation_shape() const {
   const int side = view_side();
   if (observation == ObservationMode::kRgb) return {side, side, 3};
+  if (observation == ObservationMode::kMemory) return {6 * memory_levels + 2, side, side};
   return {frames, side, side};
 }
 
@@ -211,6 +214,8 @@ std::string_view to_string(ObservationMode m) {
       return "rgb";
     case ObservationMode::kCells:
       return "cells";
+    case ObservationMode::kMemory:
+      return "memory";
   }
   return "?";
 }
@@ -233,8 +238,9 @@ ObservationMode parse_observation(std::string_view s) {
   if (v == "gray" || v == "grey") return ObservationMode::kGray;
   if (v == "rgb") return ObservationMode::kRgb;
   if (v == "cells") return ObservationMode::kCells;
+  if (v == "memory") return ObservationMode::kMemory;
   throw ConfigError("observation", "unknown observation mode '" + std::string(s) +
-                                       "' (expected gray, rgb or cells)");
+                                       "' (expected gray, rgb, cells or memory)");
 }
 
 Collision parse_collision(std::string_view s) {

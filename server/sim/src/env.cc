@@ -37,6 +37,9 @@ Env::Env(Config config, std::uint64_t seed, std::uint8_t* obs_storage,
     config_.width = file_map_->width;
   }
   frames_ = FrameStack(config_);
+  if (config_.observation == ObservationMode::kMemory) {
+    memory_ = std::make_unique<MemoryObservation>(config_);
+  }
   obs_size_ = config_.observation_size();
   if (obs_storage) {
     obs_ = obs_storage;
@@ -88,7 +91,11 @@ void Env::reset(std::optional<std::uint64_t> seed) {
   } else {
     world_ = std::make_unique<World>(config_, map_, start);
   }
-  frames_.reset(*world_, obs_);
+  if (memory_) {
+    memory_->reset(*world_, obs_);
+  } else {
+    frames_.reset(*world_, obs_);
+  }
 }
 
 StepOutcome Env::step(int action) {
@@ -102,7 +109,11 @@ StepOutcome Env::step(int action) {
                 "the episode has ended; call reset() to start another");
   }
   const StepOutcome out = world_->step(static_cast<Action>(action));
-  frames_.push(*world_, obs_);
+  if (memory_) {
+    memory_->push(*world_, obs_);
+  } else {
+    frames_.push(*world_, obs_);
+  }
   return out;
 }
 

@@ -44,6 +44,8 @@ void read_window(const Config& config, const World& world, std::uint8_t* out) {
       }
       break;
     }
+    case ObservationMode::kMemory:
+      break;  // not a stack of windows: MemoryObservation writes it
   }
 }
 

@@ -278,6 +278,8 @@ TEST_CASE("a bad configuration is INVALID_ARGUMENT naming config.<field>") {
       {"config.height", [](v1::EnvConfig& x) { x.set_height(4000000000u); }},
       {"config.view_radius", [](v1::EnvConfig& x) { x.set_view_radius(0); }},
       {"config.frames", [](v1::EnvConfig& x) { x.set_frames(99); }},
+      {"config.memory_levels", [](v1::EnvConfig& x) { x.set_memory_levels(0); }},
+      {"config.memory_levels", [](v1::EnvConfig& x) { x.set_memory_levels(6); }},
       {"config.cell_px", [](v1::EnvConfig& x) { x.set_cell_px(0); }},
       {"config.generator", [](v1::EnvConfig& x) { x.set_generator(v1::Generator(77)); }},
       {"config.observation", [](v1::EnvConfig& x) { x.set_observation(v1::ObservationMode(9)); }},

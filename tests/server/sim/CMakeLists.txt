@@ -9,6 +9,9 @@ add_executable(sim_tests
   vector_env_test.cc
   render_test.cc
   cell_test.cc
+  explored_map_test.cc
+  block_grid_test.cc
+  memory_observation_test.cc
 )
 target_link_libraries(sim_tests PRIVATE svc_sim svc_warnings Catch2::Catch2WithMain)
 target_compile_definitions(sim_tests PRIVATE SVC_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -11,7 +11,7 @@
 namespace svc::sim {
 
 enum class Generator { kPaper, kRooms, kFile };
-enum class ObservationMode { kGray, kRgb, kCells };
+enum class ObservationMode { kGray, kRgb, kCells, kMemory };
 enum class Collision { kTerminate, kBump };
 
 inline constexpr int kMinSide = 8;
@@ -19,6 +19,7 @@ inline constexpr int kMaxSide = 1024;
 inline constexpr int kMaxViewRadius = 32;
 inline constexpr int kMaxFrames = 16;
 inline constexpr int kMaxCellPx = 64;
+inline constexpr int kMaxMemoryLevels = 5;
 
 struct Config {
   // World
@@ -35,8 +36,9 @@ struct Config {
 
   // Sensor and observation
   int view_radius = 5;  // the window is (2r+1) x (2r+1) cells
-  int frames = 4;       // stacked frames, oldest first
+  int frames = 4;       // stacked frames, oldest first (not memory: it has no frames)
   ObservationMode observation = ObservationMode::kGray;
+  int memory_levels = 4;  // memory observation: scales 3^0 .. 3^(L-1), 1..kMaxMemoryLevels
 
   // Episode
   int max_steps = 20000;  // truncation
@@ -72,10 +74,11 @@ struct Config {
   static const std::vector<FieldInfo>& fields();
 
   int view_side() const { return 2 * view_radius + 1; }
-  // Shape of one observation, C order: [frames, side, side] or [side, side, 3].
+  // Shape of one observation, C order: [frames, side, side], [side, side, 3] or, for memory,
+  // [6 memory_levels + 2, side, side].
   std::vector<int> observation_shape() const;
   std::size_t observation_size() const;
-  int observation_high() const;  // 255 for grey and rgb, the largest Cell for cells
+  int observation_high() const;  // the largest Cell for cells, else 255
 };
 
 std::string_view to_string(Generator g);

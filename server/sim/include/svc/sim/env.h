@@ -11,6 +11,7 @@
 #include "svc/sim/action.h"
 #include "svc/sim/config.h"
 #include "svc/sim/map.h"
+#include "svc/sim/memory_observation.h"
 #include "svc/sim/random.h"
 #include "svc/sim/sensor.h"
 #include "svc/sim/world.h"
@@ -46,6 +47,9 @@ class Env {
   const std::shared_ptr<const Map>& file_map() const { return file_map_; }
   std::span<const std::uint8_t> observation() const { return {obs_, obs_size_}; }
   std::size_t observation_size() const { return obs_size_; }
+  // The robot's explored map in memory mode (after the first reset); nullptr otherwise, where
+  // none is kept.
+  const ExploredMap* explored() const { return memory_ ? &memory_->explored() : nullptr; }
   // Bounds of one step's reward under this configuration and map size.
   double reward_min() const { return reward_min_; }
   double reward_max() const { return reward_max_; }
@@ -57,6 +61,7 @@ class Env {
   Map map_;
   std::unique_ptr<World> world_;
   FrameStack frames_;
+  std::unique_ptr<MemoryObservation> memory_;  // memory mode only: the default pays nothing
   std::size_t obs_size_;
   std::vector<std::uint8_t> owned_obs_;
   std::uint8_t* obs_;

@@ -1,0 +1,79 @@
+#include "svc/sim/memory_observation.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace svc::sim {
+namespace {
+
+static_assert(kNumKnownKinds == 6, "Config::observation_shape() counts 6 planes a level");
+
+std::uint8_t saturate(std::uint32_t n) {
+  return static_cast<std::uint8_t>(std::min<std::uint32_t>(n, 255));
+}
+
+}  // namespace
+
+MemoryObservation::MemoryObservation(const Config& config)
+    : radius_(config.view_radius),
+      side_(config.view_side()),
+      level_size_(std::size_t(kNumKnownKinds) * side_ * side_),
+      levels_(config.memory_levels),
+      written_origin_(config.memory_levels) {}
+
+void MemoryObservation::reset(const World& world, std::uint8_t* obs) {
+  int scale = 1;
+  for (BlockGrid& level : levels_) {
+    level.reset(scale, radius_, world.height(), world.width());
+    scale *= 3;
+  }
+  explored_.reset(world);
+  apply_changes();
+  write(world, obs, true);
+}
+
+void MemoryObservation::push(const World& world, std::uint8_t* obs) {
+  explored_.update(world);
+  apply_changes();
+  write(world, obs, false);
+}
+
+void MemoryObservation::apply_changes() {
+  changes_.clear();
+  const int pad = explored_.pad();
+  const int stride = explored_.stride();
+  for (const ExploredMap::Change& c : explored_.changes()) {
+    const CellChange change{static_cast<int>(c.index / stride) - pad,
+                            static_cast<int>(c.index % stride) - pad, c.before, c.after};
+    for (BlockGrid& level : levels_) level.change(change.row, change.col, c.before, c.after);
+    changes_.push_back(change);
+  }
+  explored_.clear_changes();
+}
+
+void MemoryObservation::write(const World& world, std::uint8_t* obs, bool everything) {
+  const Position robot = world.robot();
+  for (std::size_t l = 0; l < levels_.size(); ++l) {
+    const BlockGrid& level = levels_[l];
+    const BlockGrid::Origin origin = level.crop_origin(robot.row, robot.col);
+    std::uint8_t* out = obs + l * level_size_;
+    if (everything || !(origin == written_origin_[l])) {
+      level.crop(origin, out);
+      written_origin_[l] = origin;
+    } else {
+      // The same blocks as last time (the coarse levels, mostly): patch what changed.
+      for (const CellChange& c : changes_)
+        level.patch(origin, c.row, c.col, c.before, c.after, out);
+    }
+  }
+  const std::size_t plane = std::size_t(side_) * side_;
+  std::uint8_t* summaries = obs + levels_.size() * level_size_;
+  const std::uint8_t dirt = saturate(explored_.reachable_dirt());
+  const std::uint8_t frontier = saturate(explored_.frontier());
+  if (everything || dirt != written_dirt_) std::memset(summaries, dirt, plane);
+  if (everything || frontier != written_frontier_) std::memset(summaries + plane, frontier, plane);
+  written_dirt_ = dirt;
+  written_frontier_ = frontier;
+}
+
+}  // namespace svc::sim
