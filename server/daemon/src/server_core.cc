@@ -287,14 +287,15 @@ void ServerCore::render(std::string_view client, const v1::RenderRequest& req,
                        "unknown render format " + std::to_string(req.format()) +
                            "; use RENDER_FORMAT_PNG or RENDER_FORMAT_RGB");
   }
-  const sim::World& world = env.env(static_cast<int>(req.copy())).world();
+  const sim::Env& copy = env.env(static_cast<int>(req.copy()));
+  const sim::World& world = copy.world();
   const std::uint64_t bytes = std::uint64_t(sim::render_height(env.config(), world)) *
                               std::uint64_t(sim::render_width(env.config(), world)) * 3;
   refuse_if(bytes > limits_.max_render_bytes, "config.cell_px",
             "the picture would take " + std::to_string(bytes) + " bytes, over the server's " +
                 std::to_string(limits_.max_render_bytes) +
                 "; make the handle with a smaller cell_px");
-  const sim::Image image = sim::render(env.config(), world);
+  const sim::Image image = sim::render(env.config(), world, copy.explored());
   v1::RenderResponse* out = response_.mutable_render();
   out->set_height(static_cast<std::uint32_t>(image.height));
   out->set_width(static_cast<std::uint32_t>(image.width));

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   int steps = 200;
   std::string out = "episode.png";
-  std::string generator = "paper", collision = "bump";
+  std::string generator = "paper", collision = "bump", observation = "gray";
   app.add_option("--seed", seed, "map and policy seed");
   app.add_option("--steps", steps, "steps of the random walk")->check(CLI::PositiveNumber);
   app.add_option("--height", config.height, "cells");
@@ -24,11 +24,15 @@ int main(int argc, char** argv) {
   app.add_option("--map", config.map_path, "map file for --generator file");
   app.add_option("--collision", collision, "terminate or bump");
   app.add_option("--cell-px", config.cell_px, "pixels per cell");
+  app.add_option("--observation", observation,
+                 "gray, rgb, cells or memory (memory adds the "
+                 "explored map to the picture)");
   app.add_option("--out", out, "PNG to write");
   CLI11_PARSE(app, argc, argv);
   try {
     config.generator = svc::sim::parse_generator(generator);
     config.collision = svc::sim::parse_collision(collision);
+    config.observation = svc::sim::parse_observation(observation);
     config.max_steps = steps;
     svc::sim::Env env(config, seed);
     env.reset();
@@ -38,7 +42,7 @@ int main(int argc, char** argv) {
       if (step.terminated || step.truncated) break;
     }
     std::ofstream(out, std::ios::binary)
-        << svc::sim::encode_png(svc::sim::render(env.config(), env.world()));
+        << svc::sim::encode_png(svc::sim::render(env.config(), env.world(), env.explored()));
     const auto& s = env.stats();
     std::printf(
         "%s map %dx%d seed %llu -> %s\n"

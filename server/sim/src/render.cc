@@ -5,6 +5,9 @@
 namespace svc::sim {
 namespace {
 
+// Unknown cells in the memory panel: a grey none of SPEC's colours is near.
+constexpr Rgb kUnknownRgb = {128, 128, 128};
+
 // A picture one pixel a cell, before scaling.
 struct Cells {
   int height, width;
@@ -27,6 +30,10 @@ void paste_scaled(const Cells& from, Image& image, int x0, int width) {
   }
 }
 
+int world_width_px(const Config& config, const World& world) {
+  return world.width() * config.cell_px;
+}
+
 }  // namespace
 
 int render_height(const Config& config, const World& world) {
@@ -34,10 +41,12 @@ int render_height(const Config& config, const World& world) {
 }
 
 int render_width(const Config& config, const World& world) {
-  return world.width() * config.cell_px + render_height(config, world);
+  const int memory_panel =
+      config.observation == ObservationMode::kMemory ? world_width_px(config, world) : 0;
+  return world_width_px(config, world) + render_height(config, world) + memory_panel;
 }
 
-Image render(const Config& config, const World& world) {
+Image render(const Config& config, const World& world, const ExploredMap* explored) {
   const Position robot = world.robot();
   // One pixel a cell first, then scaled by nearest neighbour: cheap even for 1024^2 maps.
   Cells cells{world.height(), world.width(), {}};
@@ -56,11 +65,25 @@ Image render(const Config& config, const World& world) {
   view.at(config.view_radius, config.view_radius) = cell_rgb(Cell::kRobot);
 
   const int height = render_height(config, world);
-  const int world_width = world.width() * config.cell_px;
+  const int world_width = world_width_px(config, world);
   Image image{height, render_width(config, world), {}};
   image.rgb.resize(std::size_t(image.height) * image.width * 3);
   paste_scaled(cells, image, 0, world_width);
   paste_scaled(view, image, world_width, height);
+
+  if (config.observation == ObservationMode::kMemory) {
+    Cells known{world.height(), world.width(), {}};
+    known.rgb.resize(cells.rgb.size());
+    for (int r = 0; r < world.height(); ++r) {
+      for (int c = 0; c < world.width(); ++c) {
+        const Known k = explored ? explored->at(r, c) : Known::kUnknown;
+        known.at(r, c) =
+            k == Known::kUnknown ? kUnknownRgb : cell_rgb(Cell(static_cast<int>(k) - 1));
+      }
+    }
+    known.at(robot.row, robot.col) = cell_rgb(Cell::kRobot);
+    paste_scaled(known, image, world_width + height, world_width);
+  }
   return image;
 }
 

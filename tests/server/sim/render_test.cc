@@ -61,3 +61,30 @@ TEST_CASE("the render encodes as a PNG", "[render]") {
   CHECK(png.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
   CHECK(png.size() > 100);
 }
+
+TEST_CASE("in memory mode a third panel shows the explored map, unknown grey", "[render]") {
+  Config config = text_map_config(kMap);
+  config.cell_px = 4;
+  config.observation = ObservationMode::kMemory;
+  config.view_radius = 1;
+  Env env(config);
+  env.reset();
+  env.step(kRight);
+  const Image image = render(env.config(), env.world(), env.explored());
+  CHECK(image.height == 8 * 4);
+  CHECK(image.width == 10 * 4 + 8 * 4 + 10 * 4);
+  const int panel = 10 * 4 + 8 * 4;
+  auto memory_px = [&](int row, int col) { return pixel(image, row * 4 + 2, panel + col * 4 + 2); };
+  CHECK(memory_px(1, 2) == Rgb{255, 0, 0});      // the robot
+  CHECK(memory_px(1, 1) == Rgb{255, 255, 0});    // visited
+  CHECK(memory_px(1, 3) == Rgb{0, 255, 0});      // dirt, seen from (1,2)
+  CHECK(memory_px(0, 0) == Rgb{0, 0, 0});        // the border, seen
+  CHECK(memory_px(1, 4) == Rgb{128, 128, 128});  // heavy dirt, not yet seen: unknown
+  CHECK(memory_px(6, 8) == Rgb{128, 128, 128});
+  // The world panel still shows the truth there.
+  CHECK(pixel(image, 1 * 4 + 2, 4 * 4 + 2) == Rgb{0, 0, 255});
+  // Other modes keep the paper's two panels.
+  Env gray(text_map_config(kMap));
+  gray.reset();
+  CHECK(render(gray.config(), gray.world()).width == 10 * 8 + 8 * 8);  // cell_px 8
+}

@@ -1,5 +1,7 @@
 // The paper's Figure 3 picture: the world on the left (each cell cell_px pixels, the robot
-// red), the sensor's view on the right, scaled to the same height.
+// red), the sensor's view on the right, scaled to the same height. In memory mode a third
+// panel, right of the view, is the robot's explored map: what it has seen in the cells'
+// colours, the robot red, unknown cells grey.
 #pragma once
 
 #include <cstdint>
@@ -7,6 +9,7 @@
 #include <vector>
 
 #include "svc/sim/config.h"
+#include "svc/sim/explored_map.h"
 #include "svc/sim/world.h"
 
 namespace svc::sim {
@@ -18,11 +21,13 @@ struct Image {
 };
 
 // Size of the picture: height * cell_px high; world width * cell_px plus a square sensor
-// view of the same height wide.
+// view of the same height wide, plus world width * cell_px again in memory mode.
 int render_height(const Config& config, const World& world);
 int render_width(const Config& config, const World& world);
 
-Image render(const Config& config, const World& world);
+// `explored` is the Env's (Env::explored()), for the memory panel; without it that panel is
+// all unknown.
+Image render(const Config& config, const World& world, const ExploredMap* explored = nullptr);
 std::string encode_png(const Image& image);
 
 }  // namespace svc::sim
