@@ -40,8 +40,8 @@ int main(int argc, char** argv) {
 
   std::uint64_t id = 10;
   for (Generator g : {GENERATOR_PAPER, GENERATOR_ROOMS, GENERATOR_FILE}) {
-    for (ObservationMode mode :
-         {OBSERVATION_MODE_GRAY, OBSERVATION_MODE_RGB, OBSERVATION_MODE_CELLS}) {
+    for (ObservationMode mode : {OBSERVATION_MODE_GRAY, OBSERVATION_MODE_RGB,
+                                 OBSERVATION_MODE_CELLS, OBSERVATION_MODE_MEMORY}) {
       Request make = with_id(id++);
       MakeRequest* m = make.mutable_make();
       m->set_num_copies(1 + id % 4);
@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
       EnvConfig* c = m->mutable_config();
       c->set_generator(g);
       c->set_observation(mode);
+      if (mode == OBSERVATION_MODE_MEMORY) c->set_memory_levels(1 + id % 5);
       c->set_height(12);
       c->set_width(16);
       c->set_max_steps(50);

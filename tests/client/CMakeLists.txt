@@ -1,7 +1,8 @@
 # The C++ client against a real svc-server process on a free loopback port.
 find_package(cppzmq REQUIRED)
 if(TARGET svc-server)
-  add_executable(client_tests client_test.cc vector_env_test.cc config_field_test.cc)
+  add_executable(client_tests client_test.cc vector_env_test.cc config_field_test.cc
+    memory_observation_test.cc)
   target_link_libraries(client_tests
     PRIVATE svc_client svc_server_process svc_sim Catch2::Catch2WithMain svc_warnings)
   target_compile_definitions(client_tests PRIVATE SVC_SERVER_BINARY="$<TARGET_FILE:svc-server>")

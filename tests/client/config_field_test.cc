@@ -22,6 +22,10 @@ TEST_CASE("numbers and enum short names set EnvConfig fields by name") {
   CHECK(c.generator() == v1::GENERATOR_PAPER);
   svc::set_config_field(c, "observation", "3");
   CHECK(c.observation() == v1::OBSERVATION_MODE_CELLS);
+  svc::set_config_field(c, "observation", "memory");
+  svc::set_config_field(c, "memory_levels", "2");
+  CHECK(c.observation() == v1::OBSERVATION_MODE_MEMORY);
+  CHECK(c.memory_levels() == 2);
   CHECK(svc::parse_autoreset_mode("next_step") == v1::AUTORESET_MODE_NEXT_STEP);
   CHECK(svc::parse_autoreset_mode("Same_Step") == v1::AUTORESET_MODE_SAME_STEP);
   CHECK(svc::parse_autoreset_mode("disabled") == v1::AUTORESET_MODE_DISABLED);

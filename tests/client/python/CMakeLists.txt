@@ -8,11 +8,16 @@ if(NOT SVC_SYSTEM_PYTHON)
   return()
 endif()
 
+# The simulator library in process, for the tests that compare the client's bytes with it.
+add_executable(svc-sim-trace sim_trace.cc)
+target_link_libraries(svc-sim-trace PRIVATE svc_sim svc_warnings)
+
 set(SVC_PY_TEST_ENV
   "PYTHONPATH=${SVC_PYTHON_DIR}:${CMAKE_CURRENT_SOURCE_DIR}"
   "PYTHONDONTWRITEBYTECODE=1"
   "SVC_PYTHON_DIR=${SVC_PYTHON_DIR}"
-  "SVC_RANDOM_AGENT=${SVC_RANDOM_AGENT_PY}")
+  "SVC_RANDOM_AGENT=${SVC_RANDOM_AGENT_PY}"
+  "SVC_SIM_TRACE=$<TARGET_FILE:svc-sim-trace>")
 
 function(svc_python_test module)
   add_test(NAME python.${module}
@@ -35,7 +40,8 @@ if(NOT TARGET svc-server)
   return()
 endif()
 set(SVC_SERVER_ENV "SVC_SERVER=$<TARGET_FILE:svc-server>")
-foreach(module test_env test_vector_env test_faults test_random_agent test_curve_server test_install)
+foreach(module test_env test_vector_env test_faults test_random_agent test_curve_server test_install
+    test_memory_observation)
   svc_python_test(${module} ${SVC_SERVER_ENV})
 endforeach()
 
