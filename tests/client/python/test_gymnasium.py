@@ -60,7 +60,7 @@ class GymnasiumTest(unittest.TestCase):
             env.close()
 
     def test_check_env_passes_for_every_observation_mode(self) -> None:
-        for mode in ("cells", "rgb"):
+        for mode in ("cells", "rgb", "memory"):
             with self.subTest(observation=mode), \
                     SvcEnv(address(), seed=3, observation=mode, **SMALL) as env:
                 check_env(env, skip_render_check=True)
