@@ -1,7 +1,8 @@
 // Writes svc/v1/vocabulary.h: the environment's names from svc.proto's descriptors, as
 // X-macros that need no protobuf, so the simulator (a pure library), the server, the client
-// and the agents share one list of metrics and cell kinds, and a new metric or colour is a
-// change to svc.proto alone (plus, for a metric, the simulator's computation of it).
+// and the agents share one list of metrics, cell kinds and memory-observation planes, and a new
+// metric or colour is a change to svc.proto alone (plus, for a metric, the simulator's computation
+// of it).
 //   vocabulary_gen OUTPUT
 #include <cctype>
 #include <cstdio>
@@ -88,6 +89,21 @@ int main(int argc, char** argv) {
                   value.number(), (rgb >> 16) & 0xFF, (rgb >> 8) & 0xFF, rgb & 0xFF,
                   value.options().GetExtension(svc::v1::gray));
     out += line;
+  }
+  out +=
+      "\n\n// SVC_V1_MEMORY_KINDS(X): X(constant, name, number) for each value of "
+      "svc.v1.MemoryKind,\n"
+      "// in number order: the planes of one level of the memory observation.\n"
+      "#define SVC_V1_MEMORY_KINDS(X)";
+  const auto* kinds = svc::v1::MemoryKind_descriptor();
+  for (int i = 0; i < kinds->value_count(); ++i) {
+    const auto& value = *kinds->value(i);
+    if (value.number() != i) {
+      std::cerr << "vocabulary_gen: MemoryKind." << value.name() << " must be number " << i << "\n";
+      return 1;
+    }
+    out += " \\\n  X(" + constant_name(value.name(), "MEMORY_KIND_") + ", \"" +
+           value.name().substr(12) + "\", " + std::to_string(value.number()) + ")";
   }
   out += "\n";
   std::ofstream file(argv[1], std::ios::trunc);

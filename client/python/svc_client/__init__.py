@@ -35,7 +35,7 @@ from .registration import register as _register
 from .spaces import HAVE_GYMNASIUM
 from .transport import DEFAULT_ADDRESS, Connection
 from .vector_env import SvcVectorEnv
-from .vocabulary import CELL_KINDS, INFO_KEYS, METRICS, CellKind, Metric
+from .vocabulary import CELL_KINDS, INFO_KEYS, MEMORY_KINDS, METRICS, CellKind, Metric
 
 __version__ = "0.1.0"
 
@@ -46,7 +46,7 @@ UP, LEFT, RIGHT, DOWN, STOP = range(5)
 
 __all__ = [
     "SvcEnv", "SvcVectorEnv", "Connection", "CurveKeys", "DEFAULT_ADDRESS", "PROTOCOL_VERSION", "INFO_KEYS",
-    "METRICS", "Metric", "CELL_KINDS", "CellKind",
+    "METRICS", "Metric", "CELL_KINDS", "CellKind", "MEMORY_KINDS",
     "HAVE_GYMNASIUM", "ENV_ID", "config_fields", "SvcError", "SvcTimeout", "InvalidArgumentError",
     "NotFoundError", "PermissionDeniedError", "ResourceExhaustedError",
     "FailedPreconditionError", "UnimplementedError", "InternalError", "UnauthenticatedError",

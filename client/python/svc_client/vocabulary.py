@@ -1,4 +1,5 @@
-"""The environment's vocabulary, from svc.proto's descriptors: metrics and cell kinds.
+"""The environment's vocabulary, from svc.proto's descriptors: metrics, cell kinds and the
+planes of the memory observation.
 
 svc.proto defines them once for every language (the fields of ``Infos``, the values of
 ``Cell`` with their options ``rgb`` and ``gray``); this module reads them from the generated
@@ -15,7 +16,7 @@ from google.protobuf.descriptor import FieldDescriptor
 
 from ._proto import pb
 
-__all__ = ["Metric", "METRICS", "INFO_KEYS", "CellKind", "CELL_KINDS"]
+__all__ = ["Metric", "METRICS", "INFO_KEYS", "CellKind", "CELL_KINDS", "MEMORY_KINDS"]
 
 _DTYPES = {FieldDescriptor.CPPTYPE_UINT32: np.uint32, FieldDescriptor.CPPTYPE_DOUBLE: np.float64}
 
@@ -61,3 +62,8 @@ INFO_KEYS: Tuple[str, ...] = tuple(m.name for m in METRICS)
 #: The cell kinds, by number.
 CELL_KINDS: Tuple[CellKind, ...] = tuple(
     sorted((_cell_kind(v) for v in pb.Cell.DESCRIPTOR.values), key=lambda k: k.number))
+#: The planes of one level of observation="memory", in order: "UNKNOWN", then the kinds a
+#: cell is stored as ("WALL" .. "VISITED"); plane 6 * level + k is MEMORY_KINDS[k].
+MEMORY_KINDS: Tuple[str, ...] = tuple(
+    v.name[len("MEMORY_KIND_"):] for v in sorted(pb.MemoryKind.DESCRIPTOR.values,
+                                                 key=lambda v: v.number))

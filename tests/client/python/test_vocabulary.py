@@ -36,6 +36,12 @@ class VocabularyTest(unittest.TestCase):
             self.assertEqual(kind.gray, round(0.299 * r + 0.587 * g + 0.114 * b), kind.name)
             self.assertEqual(kind.number, pb.Cell.Value("CELL_" + kind.name))
 
+    def test_memory_kinds_are_unknown_then_the_stored_cell_kinds(self) -> None:
+        self.assertEqual(svc_client.MEMORY_KINDS,
+                         ("UNKNOWN", "WALL", "HEAVY_DIRT", "DIRT", "CLEAN", "VISITED"))
+        for number, name in enumerate(svc_client.MEMORY_KINDS[1:]):
+            self.assertEqual(svc_client.CELL_KINDS[number].name, name)
+
 
 if __name__ == "__main__":
     unittest.main()

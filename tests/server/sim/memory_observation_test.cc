@@ -26,14 +26,20 @@ namespace {
 
 // Where two observations differ first, as plane / row / column, or "" when equal.
 std::string first_difference(std::span<const std::uint8_t> got, std::span<const std::uint8_t> want,
-                             int side) {
+                             int side, int levels) {
   if (got.size() != want.size()) return "sizes differ";
   const std::size_t plane = std::size_t(side) * side;
   for (std::size_t i = 0; i < got.size(); ++i) {
     if (got[i] != want[i]) {
+      const int p = static_cast<int>(i / plane);
       std::ostringstream s;
-      s << "plane " << i / plane << " (level " << i / plane / 6 << ", kind " << i / plane % 6
-        << ") row " << i % plane / side << " col " << i % side << ": got " << int(got[i])
+      s << "plane " << p << " (";
+      if (p < 6 * levels) {
+        s << "level " << p / 6 << " " << kKnownNames[p % 6];
+      } else {
+        s << (p == 6 * levels ? "reachable dirt" : "frontier");
+      }
+      s << ") row " << i % plane / side << " col " << i % side << ": got " << int(got[i])
         << ", want " << int(want[i]);
       return s.str();
     }
@@ -70,8 +76,8 @@ class Twin {
     const Position robot = memory_.world().robot();
     REQUIRE(robot == cells_.world().robot());
     const auto want = rebuilt_->observation(robot);
-    const std::string diff =
-        first_difference(memory_.observation(), want, memory_.config().view_side());
+    const std::string diff = first_difference(
+        memory_.observation(), want, memory_.config().view_side(), memory_.config().memory_levels);
     INFO("robot at " << robot.row << "," << robot.col << ", step " << memory_.stats().steps);
     REQUIRE(diff == "");
     const RebuiltMemory::Reach reach = rebuilt_->reach(robot);

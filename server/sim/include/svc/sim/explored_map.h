@@ -14,26 +14,31 @@
 
 #include "svc/sim/cell.h"
 #include "svc/sim/world.h"
+#include "svc/v1/vocabulary.h"
 
 namespace svc::sim {
 
-// A cell as the robot knows it; numbered as the memory observation's planes of one level.
-enum class Known : std::uint8_t {
-  kUnknown = 0,
-  kWall = 1,
-  kHeavyDirt = 2,
-  kDirt = 3,
-  kClean = 4,
-  kVisited = 5,
-};
-inline constexpr int kNumKnownKinds = 6;
+// A cell as the robot knows it: svc.proto's MemoryKind (UNKNOWN, then the kinds a cell is
+// stored as), numbered as the memory observation's planes of one level.
+#define SVC_SIM_KNOWN_ENUMERATOR(constant, name, number) constant = number,
+enum class Known : std::uint8_t { SVC_V1_MEMORY_KINDS(SVC_SIM_KNOWN_ENUMERATOR) };
+#undef SVC_SIM_KNOWN_ENUMERATOR
+#define SVC_SIM_COUNT_KNOWN(constant, name, number) +1
+inline constexpr int kNumKnownKinds = 0 SVC_V1_MEMORY_KINDS(SVC_SIM_COUNT_KNOWN);
+#undef SVC_SIM_COUNT_KNOWN
+#define SVC_SIM_KNOWN_NAME(constant, name, number) std::string_view{name},
 inline constexpr std::array<std::string_view, kNumKnownKinds> kKnownNames = {
-    "UNKNOWN", "WALL", "HEAVY_DIRT", "DIRT", "CLEAN", "VISITED"};
+    SVC_V1_MEMORY_KINDS(SVC_SIM_KNOWN_NAME)};
+#undef SVC_SIM_KNOWN_NAME
 
 // A seen cell's kind: Cell's numbering shifted by one to make room for UNKNOWN.
 constexpr Known known(Cell c) {
   return static_cast<Known>(static_cast<int>(c) + 1);
 }
+static_assert(known(Cell::kWall) == Known::kWall && known(Cell::kHeavyDirt) == Known::kHeavyDirt &&
+                  known(Cell::kDirt) == Known::kDirt && known(Cell::kClean) == Known::kClean &&
+                  known(Cell::kVisited) == Known::kVisited && kNumKnownKinds == 6,
+              "svc.proto's MemoryKind must be UNKNOWN, then Cell's stored kinds in Cell's order");
 
 class ExploredMap {
  public:
