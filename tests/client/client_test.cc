@@ -9,12 +9,14 @@
 #include <thread>
 #include <vector>
 
+#include "bytes.h"
 #include "server_process.h"
 #include "svc/sim/vector_env.h"
 
 namespace {
 
 namespace v1 = svc::v1;
+using svc::testing::bytes;
 using svc::testing::ServerProcess;
 using namespace std::chrono_literals;
 
@@ -53,10 +55,6 @@ std::vector<std::uint8_t> random_actions(int n, std::uint32_t& state, int choice
   for (auto& x : a)
     x = static_cast<std::uint8_t>(((state = state * 1664525u + 1013904223u) >> 16) % choices);
   return a;
-}
-
-std::string bytes(std::span<const std::uint8_t> s) {
-  return {s.begin(), s.end()};
 }
 
 }  // namespace

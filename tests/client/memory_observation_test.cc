@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bytes.h"
 #include "server_process.h"
 #include "svc/client/client.h"
 #include "svc/sim/render.h"
@@ -14,11 +15,8 @@
 namespace {
 
 namespace v1 = svc::v1;
+using svc::testing::bytes;
 using svc::testing::ServerProcess;
-
-std::string bytes(std::span<const std::uint8_t> s) {
-  return {s.begin(), s.end()};
-}
 
 }  // namespace
 

@@ -5,17 +5,15 @@
 #include <string>
 #include <vector>
 
+#include "bytes.h"
 #include "server_process.h"
 #include "svc/sim/vector_env.h"
 
 namespace {
 
 namespace v1 = svc::v1;
+using svc::testing::bytes;
 using svc::testing::ServerProcess;
-
-std::string bytes(std::span<const std::uint8_t> s) {
-  return {s.begin(), s.end()};
-}
 
 }  // namespace
 
