@@ -26,9 +26,7 @@ RUN bash /tmp/install-deps.sh server && apt-get clean \
  && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh
 COPY --from=build /opt/svc/bin/svc-server /opt/svc/bin/svc-server
 ENV PATH=/opt/svc/bin:$PATH
-# chmod: a base image made with debootstrap from a mktemp folder has / at 0700, and the
-# unprivileged user could then reach no program at all (Docker Hub's bases have 0755).
-RUN useradd --system --no-create-home svc && chmod 755 /
+RUN useradd --system --no-create-home svc
 USER svc
 WORKDIR /work
 EXPOSE 5555

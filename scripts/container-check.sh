@@ -45,12 +45,24 @@ free_port() { "$PYTHON" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1
 # Waits until a svc-server answers on loopback port $1 (a bare TCP connect is enough); making
 # the container copies the image first (buildah's vfs storage), which takes a while.
 wait_port() {
+  # (On failure the server's log is printed: the work folder goes with the exit.)
   for _ in $(seq 1 1800); do
     "$PYTHON" -c "import socket,sys; s=socket.socket(); sys.exit(s.connect_ex(('127.0.0.1',$1)))" && return 0
     sleep 0.1
   done
+  tail -20 "$work"/*server.log >&2 || true
   fail "no svc-server on port $1 after 180 s"
 }
+# Runs CMD in a fresh container of IMAGE, as the image's user, with the host's network (what
+# oci-image.sh run does). The base images here are made by debootstrap in a mktemp folder, so
+# their / is 0700 (a layer does not carry the root folder's mode) and the image's user could
+# reach no program: the container's root is opened to 0755, as Docker Hub's bases have it.
+new_container() {
+  ctr=$(buildah "${STORE[@]}" from --pull-never "$1")
+  containers+=("$ctr")
+  chmod 755 "$(buildah "${STORE[@]}" mount "$ctr")"
+}
+run_in() { buildah "${STORE[@]}" run --isolation chroot --network host "$@"; }
 mb() { awk -v b="$1" 'BEGIN { printf "%.1f", b / 1e6 }'; }
 image_bytes() { podman "${STORE[@]}" image inspect --format '{{.Size}}' "$1"; }
 
@@ -81,8 +93,9 @@ echo "   $RUNTIME_IMAGE: $(mb "$runtime") MB, $(mb $((runtime - base))) MB over 
 
 stage "the server image's svc-server on loopback"
 port=$(free_port)
-setsid bash "$TOOL" run "$SERVER_IMAGE" -- svc-server --bind "tcp://127.0.0.1:$port" \
-  > "$work/server.log" 2>&1 &
+new_container "$SERVER_IMAGE"
+setsid buildah "${STORE[@]}" run --isolation chroot --network host "$ctr" -- \
+  svc-server --bind "tcp://127.0.0.1:$port" > "$work/server.log" 2>&1 &
 pids+=($!)
 wait_port "$port"
 endpoint="tcp://127.0.0.1:$port"
@@ -119,7 +132,8 @@ EOF
 
 stage "the runtime image's svc-agent trains and evaluates against it"
 agent_flags=(--connect "$endpoint" --height 12 --width 12 --max-steps 60 --collision bump)
-bash "$TOOL" run "$RUNTIME_IMAGE" -- sh -c "svc-agent train --algo a2c ${agent_flags[*]} --envs 8 \
+new_container "$RUNTIME_IMAGE"
+run_in "$ctr" -- sh -c "svc-agent train --algo a2c ${agent_flags[*]} --envs 8 \
     --steps 4000 --seed 1 --save /tmp/a2c.ckpt --progress-every 60 && svc-agent eval --algo a2c \
     --load /tmp/a2c.ckpt ${agent_flags[*]} --envs 4 --episodes 8 --seed 900000" \
   > "$work/agent.log" 2>&1 || { tail -30 "$work/agent.log"; fail "svc-agent in $RUNTIME_IMAGE"; }
