@@ -181,3 +181,31 @@ TEST_CASE("svc-agent saves a checkpoint when interrupted by SIGINT") {
   REQUIRE(svc::nn::CheckpointReader(ckpt).get("algorithm") == "a2c");
   fs::remove(ckpt);
 }
+
+TEST_CASE("A learner walled in on all four sides stops instead of bumping") {
+  test::LocalServer server;
+  // The robot's cell is open on no side; dirt lies beyond the walls, out of reach.
+  const std::string map =
+      "########\n"
+      "#dd#dd.#\n"
+      "#dd###.#\n"
+      "####R#.#\n"
+      "#dd###.#\n"
+      "#d.....#\n"
+      "#......#\n"
+      "########\n";
+  for (const std::string algo : {"a2c", "reinforce", "svc-a2c"}) {
+    DYNAMIC_SECTION(algo) {
+      RunOptions e = server.options(algo);
+      e.config.set_map_data(map);
+      e.episodes = 3;
+      e.envs = 1;
+      std::ostringstream out;
+      const auto results = run_eval(e, out);
+      for (const auto& r : results) {
+        REQUIRE(r.info.steps == 1);
+        REQUIRE(r.info.collisions == 0);
+      }
+    }
+  }
+}

@@ -23,6 +23,9 @@ FeatureSpec one_hot_features(AgentOptions& o) {
   FeatureSpec f = feature_spec(o.spec, o.parameters, 1);
   if (f.encoding != Encoding::kCellOneHot)
     throw std::invalid_argument("a2c: takes the one-hot input only (onehot=1)");
+  f.bumper = o.parameters.integer("bumper", 0) != 0;
+  if (f.bumper && f.frames < 2)
+    throw std::invalid_argument("a2c: bumper=1 needs observations of 2 frames or more");
   return f;
 }
 
@@ -44,7 +47,8 @@ A2c::A2c(AgentOptions& o)
   nn::Rng init(o.seed ^ 0xA2C0A2C0ULL);
   // A small policy head starts the policy near uniform, as SB3's orthogonal init with gain
   // 0.01 does; the value head starts at the usual scale.
-  actor_ = make_net(o, features_.inputs(), init, policy_actions(o.spec, o.parameters), 0.01);
+  policy_actions_ = policy_actions(o.spec, o.parameters);
+  actor_ = make_net(o, features_.inputs(), init, policy_actions_, 0.01);
   critic_ = make_net(o, features_.inputs(), init, 1, 1.0);
   if (n_steps_ < 1) throw std::invalid_argument("a2c: n_steps must be at least 1");
   if (gae_lambda_ < 0 || gae_lambda_ > 1)
@@ -52,13 +56,25 @@ A2c::A2c(AgentOptions& o)
 }
 
 void A2c::act(const Observations& observations, std::span<std::uint8_t> actions) {
-  to_sparse_features(observations, features_, acting_);
+  const auto copies = static_cast<std::size_t>(observations.count);
+  last_action_.resize(copies, -1);
+  bumped_.resize(copies);
+  for (std::size_t i = 0; i < copies; ++i)
+    bumped_[i] = bumped_move(observations[static_cast<int>(i)], features_, last_action_[i]);
+  to_sparse_features(observations, features_, acting_, bumped_);
   const nn::Matrix p = nn::softmax_columns(actor_.forward(acting_, nn::Mode::kInference));
-  for (int i = 0; i < observations.count; ++i)
+  for (int i = 0; i < observations.count; ++i) {
     actions[i] = choose_action(p, i, rng_, deterministic_);
+    if (p.rows() < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
+    last_action_[static_cast<std::size_t>(i)] = actions[i];
+  }
 }
 
 void A2c::observe(const Transition& t) {
+  // A new episode starts with no move tried.
+  if (last_action_.size() == static_cast<std::size_t>(t.observations.count))
+    for (int i = 0; i < t.observations.count; ++i)
+      if (t.terminated[i] || t.truncated[i]) last_action_[static_cast<std::size_t>(i)] = -1;
   if (!training_) return;
   if (steps_ >= n_steps_) update();  // a driver that never calls learn() still trains
   const int copies = t.observations.count;
@@ -68,6 +84,7 @@ void A2c::observe(const Transition& t) {
     bootstrap_.clear(features_.inputs());
     bootstrap_samples_.clear();
     actions_.clear();
+    forced_.clear();
     terminated_.clear();
     truncated_.clear();
     rewards_.clear();
@@ -76,14 +93,20 @@ void A2c::observe(const Transition& t) {
   }
   const bool last = steps_ + 1 == n_steps_;
   for (int i = 0; i < copies; ++i) {
-    append_sparse_features(t.observations[i], features_, states_);
+    append_sparse_features(t.observations[i], features_, states_,
+                           bumped_.empty() ? -1 : bumped_[static_cast<std::size_t>(i)]);
     if ((t.truncated[i] && !t.terminated[i]) || (last && !t.terminated[i])) {
-      append_sparse_features(t.next_observations[i], features_, bootstrap_);
+      append_sparse_features(t.next_observations[i], features_, bootstrap_,
+                             bumped_move(t.next_observations[i], features_, t.actions[i]));
       bootstrap_samples_.push_back(steps_ * copies + i);
     }
-    rewards_.push_back(static_cast<float>(reward_scale_ * t.rewards[i]));
+    // A forced STOP (walled_in) is no choice of the policy's: it is learned from as a move
+    // without reward whose advantage is zeroed in update().
+    const bool forced = t.actions[i] >= policy_actions_;
+    rewards_.push_back(forced ? 0.0f : static_cast<float>(reward_scale_ * t.rewards[i]));
+    actions_.push_back(forced ? 0 : t.actions[i]);
+    forced_.push_back(forced);
   }
-  actions_.insert(actions_.end(), t.actions.begin(), t.actions.end());
   terminated_.insert(terminated_.end(), t.terminated.begin(), t.terminated.end());
   truncated_.insert(truncated_.end(), t.truncated.begin(), t.truncated.end());
   ++steps_;
@@ -110,8 +133,11 @@ void A2c::update() {
               std::span<const nn::Scalar>(values.data(), static_cast<std::size_t>(n)), next_values},
       gamma_, gae_lambda_);
 
+  std::vector<nn::Scalar> advantages = a.advantages;
+  for (int k = 0; k < n; ++k)
+    if (forced_[static_cast<std::size_t>(k)]) advantages[static_cast<std::size_t>(k)] = 0;
   const auto pg = nn::policy_gradient(actor_.forward(states_, nn::Mode::kTrain), actions_,
-                                      a.advantages, ent_coef_);
+                                      advantages, ent_coef_);
   actor_.backward(pg.grad, false);
   const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));
   critic_.backward(vf.grad * static_cast<nn::Scalar>(vf_coef_), false);

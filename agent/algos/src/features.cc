@@ -1,5 +1,6 @@
 #include "svc/agent/features.h"
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 
@@ -24,7 +25,8 @@ constexpr auto kChannel = make_channels();
 }  // namespace
 
 int FeatureSpec::inputs() const {
-  return encoding == Encoding::kGray ? frames * frame_cells : frames_used * frame_cells * kKinds;
+  return encoding == Encoding::kGray ? frames * frame_cells
+                                     : frames_used * frame_cells * kKinds + (bumper ? 4 : 0);
 }
 
 void to_features(std::span<const std::uint8_t> observation, nn::Matrix& out, Eigen::Index column) {
@@ -56,8 +58,16 @@ void to_features(std::span<const std::uint8_t> observation, const FeatureSpec& s
   }
 }
 
+int bumped_move(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
+                int last_action) {
+  if (last_action < 0 || last_action > 3 || spec.frames < 2) return -1;
+  const auto* newest = observation.data() + (spec.frames - 1) * spec.frame_cells;
+  const auto* before = newest - spec.frame_cells;
+  return std::equal(newest, newest + spec.frame_cells, before) ? last_action : -1;
+}
+
 void append_sparse_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
-                            nn::SparseBatch& out) {
+                            nn::SparseBatch& out, int bumped) {
   if (spec.encoding != Encoding::kCellOneHot)
     throw std::invalid_argument("sparse features need the one-hot encoding");
   const int first = spec.frames - spec.frames_used;
@@ -69,13 +79,23 @@ void append_sparse_features(std::span<const std::uint8_t> observation, const Fea
       if (ch >= 0) out.add(base + ch * spec.frame_cells + cell);
     }
   }
+  if (spec.bumper && bumped >= 0) out.add(spec.frames_used * spec.frame_cells * kKinds + bumped);
   out.end_column();
 }
 
+bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
+  const std::uint8_t* frame = observation.data() + (spec.frames - 1) * spec.frame_cells;
+  const int c = spec.side / 2;
+  const auto wall = [&](int row, int col) { return kChannel[frame[row * spec.side + col]] == 0; };
+  return wall(c - 1, c) && wall(c, c - 1) && wall(c, c + 1) && wall(c + 1, c);
+}
+
 void to_sparse_features(const Observations& observations, const FeatureSpec& spec,
-                        nn::SparseBatch& out) {
+                        nn::SparseBatch& out, std::span<const int> bumped) {
   out.clear(spec.inputs());
-  for (int i = 0; i < observations.count; ++i) append_sparse_features(observations[i], spec, out);
+  for (int i = 0; i < observations.count; ++i)
+    append_sparse_features(observations[i], spec, out,
+                           bumped.empty() ? -1 : bumped[static_cast<std::size_t>(i)]);
 }
 
 nn::Matrix to_features(const Observations& observations, const FeatureSpec& spec) {

@@ -52,8 +52,10 @@ Reinforce::Reinforce(AgentOptions& o)
 void Reinforce::act(const Observations& observations, std::span<std::uint8_t> actions) {
   to_sparse_features(observations, features_, acting_);
   const nn::Matrix p = nn::softmax_columns(policy_.forward(acting_, nn::Mode::kInference));
-  for (int i = 0; i < observations.count; ++i)
+  for (int i = 0; i < observations.count; ++i) {
     actions[i] = choose_action(p, i, rng_, deterministic_);
+    if (p.rows() < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
+  }
 }
 
 double Reinforce::value(std::span<const std::uint8_t> observation) {
@@ -68,6 +70,11 @@ void Reinforce::observe(const Transition& t) {
     pending_.resize(static_cast<std::size_t>(t.observations.count));
   for (int i = 0; i < t.observations.count; ++i) {
     Pending& p = pending_[static_cast<std::size_t>(i)];
+    if (t.actions[i] >= policy_.output_size()) {
+      // A forced STOP (walled_in) is no choice of the policy's: the episode ends without it.
+      finish(p, p.actions.size(), 0.0);
+      continue;
+    }
     const auto obs = t.observations[i];
     p.observations.insert(p.observations.end(), obs.begin(), obs.end());
     p.actions.push_back(t.actions[i]);

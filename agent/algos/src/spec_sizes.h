@@ -40,6 +40,7 @@ inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int defa
     throw std::invalid_argument("the agents need the gray observation [frames][side][side]");
   f.frames = static_cast<int>(shape[0]);
   f.frame_cells = static_cast<int>(shape[1] * shape[2]);
+  f.side = static_cast<int>(shape[2]);
   f.encoding = p.integer("onehot", 1) ? Encoding::kCellOneHot : Encoding::kGray;
   f.frames_used = p.integer("frames", std::min(default_frames, f.frames));
   if (f.frames_used < 1 || f.frames_used > f.frames)

@@ -101,6 +101,7 @@ void SvcA2c::act(const Observations& observations, std::span<std::uint8_t> actio
           rng_.below(static_cast<std::uint32_t>(std::min(4, arch_.actions))));
     else
       actions[i] = choose_action(last_probabilities_, i, rng_, deterministic_);
+    if (walled_in(observations[i], features_)) actions[i] = kStopAction;
   }
 }
 

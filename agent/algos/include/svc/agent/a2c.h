@@ -46,7 +46,7 @@ class A2c : public Agent {
  private:
   void update();
 
-  int n_steps_;
+  int n_steps_, policy_actions_ = 4;
   double gamma_, gae_lambda_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
   nn::Sequential actor_, critic_;
   nn::RmsProp optimizer_;
@@ -55,6 +55,9 @@ class A2c : public Agent {
   bool training_ = true, deterministic_ = false;
   std::uint64_t updates_ = 0;
   nn::SparseBatch acting_;  // act()'s input, reused from step to step
+  // Per copy: the action act() chose last (-1 at an episode's start), and the bumper input
+  // of act()'s observation (bumped_move), which observe() learns from.
+  std::vector<int> last_action_, bumped_;
 
   // The rollout so far, sample k = t * copies + i. `bootstrap` holds the next observations
   // whose values the returns need - truncated copies' final observations and, at the last
@@ -62,7 +65,7 @@ class A2c : public Agent {
   int steps_ = 0, copies_ = 0;
   nn::SparseBatch states_, bootstrap_;
   std::vector<int> bootstrap_samples_;
-  std::vector<std::uint8_t> actions_, terminated_, truncated_;
+  std::vector<std::uint8_t> actions_, terminated_, truncated_, forced_;
   std::vector<float> rewards_;
 };
 
