@@ -7,6 +7,7 @@ set(SVC_NN_SOURCES
   src/sparse.cc
   src/init.cc
   src/dense.cc
+  src/split_dense.cc
   src/relu.cc
   src/sigmoid.cc
   src/softmax.cc

@@ -16,7 +16,7 @@ namespace {
 SvcA2cArchitecture architecture(AgentOptions& o, const FeatureSpec& features) {
   SvcA2cArchitecture a;
   a.inputs = features.inputs();
-  a.actions = action_count(o.spec);
+  a.actions = policy_actions(o.spec, o.parameters);
   a.dropout = o.parameters.number("dropout", 0.4);
   a.hidden1 = o.parameters.integer("hidden1", 512);
   a.hidden2 = o.parameters.integer("hidden2", 32);
@@ -101,7 +101,7 @@ void SvcA2c::act(const Observations& observations, std::span<std::uint8_t> actio
           rng_.below(static_cast<std::uint32_t>(std::min(4, arch_.actions))));
     else
       actions[i] = choose_action(last_probabilities_, i, rng_, deterministic_);
-    if (walled_in(observations[i], features_)) actions[i] = kStopAction;
+    if (arch_.actions < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
   }
 }
 
@@ -111,6 +111,7 @@ void SvcA2c::observe(const Transition& t) {
   // simplex (one-hot), or - the paper's literal memory - the probabilities it was drawn from.
   std::vector<nn::Scalar> one_hot(static_cast<std::size_t>(arch_.actions));
   for (int i = 0; i < t.observations.count; ++i) {
+    if (t.actions[i] >= arch_.actions) continue;  // a forced STOP (walled_in), not the policy's
     std::span<const nn::Scalar> p(last_probabilities_.col(i).data(), one_hot.size());
     if (replay_action_ == ReplayAction::kSampled) {
       std::fill(one_hot.begin(), one_hot.end(), nn::Scalar(0));

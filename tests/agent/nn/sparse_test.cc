@@ -7,6 +7,7 @@
 #include "gradient_check.h"
 #include "svc/nn/dense.h"
 #include "svc/nn/mlp.h"
+#include "svc/nn/split_dense.h"
 
 using namespace svc::nn;
 using svc::nn::test::random_matrix;
@@ -85,4 +86,41 @@ TEST_CASE("A sparse batch of the wrong size or with an index out of range is ref
   bad.add(6);
   bad.end_column();
   REQUIRE_THROWS_AS(layer.forward(bad, Mode::kEval), std::invalid_argument);
+}
+
+TEST_CASE("A split layer is its two halves side by side, on dense and sparse input") {
+  Rng rng(8);
+  SplitDense split(4, 3, 3, 2, Init::kHeNormal, rng);
+  // The same weights as two separate layers.
+  Dense a(4, 3, Init::kHeNormal, rng), b(3, 2, Init::kHeNormal, rng);
+  auto p = split.parameters();
+  REQUIRE(p.size() == 4);
+  REQUIRE(p[0].name == "a.weight");
+  *a.parameters()[0].value = *p[0].value;
+  *a.parameters()[1].value = *p[1].value;
+  *b.parameters()[0].value = *p[2].value;
+  *b.parameters()[1].value = *p[3].value;
+
+  const SparseBatch x = example();  // 7 inputs: 4 for a, 3 for b
+  const Matrix dense = x.to_dense();
+  Matrix expected(5, 3);
+  expected.topRows(3) = a.forward(dense.topRows(4), Mode::kTrain);
+  expected.bottomRows(2) = b.forward(dense.bottomRows(3), Mode::kTrain);
+  REQUIRE(split.forward(dense, Mode::kEval).isApprox(expected, 1e-12));
+  REQUIRE(split.forward(x, Mode::kTrain).isApprox(expected, 1e-12));
+  REQUIRE(split.output_size(7) == 5);
+  REQUIRE(split.describe() == "split(dense(4,3),dense(3,2))");
+
+  const Matrix g = random_matrix(5, 3, rng);
+  for (auto& q : split.parameters()) q.grad->setZero();
+  for (auto* l : {&a, &b})
+    for (auto& q : l->parameters()) q.grad->setZero();
+  split.backward(g, false);
+  a.backward(g.topRows(3), false);
+  b.backward(g.bottomRows(2), false);
+  p = split.parameters();
+  REQUIRE(p[0].grad->isApprox(*a.parameters()[0].grad, 1e-12));
+  REQUIRE(p[2].grad->isApprox(*b.parameters()[0].grad, 1e-12));
+  REQUIRE(p[3].grad->isApprox(*b.parameters()[1].grad, 1e-12));
+  REQUIRE_THROWS_AS(split.backward(g, true), std::logic_error);
 }

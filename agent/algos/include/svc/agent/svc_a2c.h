@@ -30,6 +30,9 @@
 //   the memory holds `warmup` tuples, so the critic sees every action before the actor moves;
 //   without it the critic's initial bias picks one direction and the actor follows it.
 // - ent_coef 0.03 [0]: an entropy bonus on the actor against the same collapse.
+// - with_stop 0 [1]: the four moves, as the other learners and the random walk. STOP ends
+//   the episode at -1 per dirt cell left: thousands of reward units on a 100 x 100 map, and
+//   an actor still exploring draws it within a few hundred steps.
 // - onehot 1 [0], frames 1: the newest frame's cell kinds, one-hot (features.h), instead of
 //   the four grey frames: on grey levels dirt (150) lies between robot (76) and visited
 //   (226) and a network must carve it out before it sees a goal. With dropout 0 the input
