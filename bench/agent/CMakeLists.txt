@@ -5,3 +5,9 @@ if(TARGET svc_agent_cli AND TARGET svc-server AND TARGET svc_server_process)
   target_compile_definitions(agent_bench PRIVATE SVC_SERVER_BINARY="$<TARGET_FILE:svc-server>")
   add_dependencies(agent_bench svc-server)
 endif()
+
+# nn_bench: the sparse first layer on its own, per sample.
+if(TARGET svc_nn)
+  add_executable(nn_bench nn_bench.cc)
+  target_link_libraries(nn_bench PRIVATE svc_nn svc_warnings)
+endif()

@@ -47,9 +47,9 @@ SvcA2c::SvcA2c(AgentOptions& o)
       tau_(o.parameters.number("tau", 0.01)),
       ent_coef_(o.parameters.number("ent_coef", 0.03)),
       reward_scale_(o.parameters.number("reward_scale", 0.1)),
-      batch_size_(o.parameters.integer("batch", 32)),
+      batch_size_(o.parameters.integer("batch", 128)),
       warmup_(o.parameters.integer("warmup", 2000)),
-      train_every_(o.parameters.integer("train_every", 1)),
+      replay_ratio_(o.parameters.number("replay_ratio", 1.0)),
       replay_action_(replay_action(o)),
       vertices_(o.parameters.integer("critic_vertices", 1) != 0),
       explore_eps_(o.parameters.number("explore_eps", 0.1)),
@@ -68,8 +68,8 @@ SvcA2c::SvcA2c(AgentOptions& o)
   // The targets start as copies of the models they follow.
   copy_weights(target_actor_.parameters(), actor_.parameters());
   copy_weights(target_critic_.parameters(), critic_.parameters());
-  if (batch_size_ < 1 || train_every_ < 1)
-    throw std::invalid_argument("svc-a2c: batch and train_every must be at least 1");
+  if (batch_size_ < 1 || !(replay_ratio_ > 0))
+    throw std::invalid_argument("svc-a2c: batch must be at least 1 and replay_ratio positive");
 }
 
 template <class Observation>
@@ -121,9 +121,13 @@ void SvcA2c::observe(const Transition& t) {
     memory_.push(t.observations[i], p, static_cast<float>(reward_scale_ * t.rewards[i]),
                  t.next_observations[i], t.terminated[i] != 0);
   }
-  ++vector_steps_;
-  if (memory_.size() >= static_cast<std::size_t>(std::max(warmup_, batch_size_)) &&
-      vector_steps_ % static_cast<std::uint64_t>(train_every_) == 0)
+  // Each step of each copy earns replay_ratio samples of training, spent a batch at a time.
+  if (memory_.size() >= static_cast<std::size_t>(std::max(warmup_, batch_size_)))
+    training_credit_ += replay_ratio_ * t.observations.count;
+}
+
+void SvcA2c::learn() {
+  for (; training_ && training_credit_ >= batch_size_; training_credit_ -= batch_size_)
     train_batch();
 }
 

@@ -38,7 +38,10 @@
 //   (226) and a network must carve it out before it sees a goal. With dropout 0 the input
 //   is sparse and the first layer adds one weight column per visible cell.
 // Others: gamma 0.95, actor_lr 1e-4, critic_lr 1e-3 (Adam, as Keras' default optimiser),
-// tau 0.01, batch 32, memory 50000, train_every 1 (vector steps per batch), dropout 0.4,
+// tau 0.01, batch 128, replay_ratio 1 (samples trained per step of a copy: a batch of 128
+// every 128 steps over all copies, trained in learn() while the server steps; the paper
+// trains a batch of 32 after every step of its one copy, replay_ratio 32), memory 50000,
+// dropout 0.4,
 // reward_scale 0.1. The learning test trains with dropout 0 and actor_lr 3e-4: the paper's
 // dropout 0.4 learns too slowly for a CI budget.
 #pragma once
@@ -62,6 +65,7 @@ class SvcA2c : public Agent {
   std::string_view algorithm() const override { return "svc-a2c"; }
   void act(const Observations& observations, std::span<std::uint8_t> actions) override;
   void observe(const Transition& transition) override;
+  void learn() override;
   enum class ReplayAction { kSampled, kProbabilities };
 
   bool learns() const override { return true; }
@@ -89,7 +93,8 @@ class SvcA2c : public Agent {
 
   SvcA2cArchitecture arch_;
   double gamma_, tau_, ent_coef_, reward_scale_;
-  int batch_size_, warmup_, train_every_;
+  int batch_size_, warmup_;
+  double replay_ratio_;
   ReplayAction replay_action_;
   bool vertices_;
   double explore_eps_, input_centre_;
@@ -103,7 +108,8 @@ class SvcA2c : public Agent {
   nn::Matrix last_probabilities_;        // of the last act(), one column per copy
   Input acting_, states_, next_states_;  // reused from call to call
   bool training_ = true, deterministic_ = false;
-  std::uint64_t updates_ = 0, vector_steps_ = 0;
+  std::uint64_t updates_ = 0;
+  double training_credit_ = 0;  // samples of training earned and not yet spent
 };
 
 }  // namespace svc::agent
