@@ -13,19 +13,10 @@
 namespace svc::agent {
 namespace {
 
-nn::Sequential make_net(AgentOptions& o, int inputs, nn::Rng& rng, int outputs, double gain) {
-  const int h1 = o.parameters.integer("hidden1", 256);
-  const int h2 = o.parameters.integer("hidden2", 64);
-  return nn::make_mlp(inputs, {h1, h2}, outputs, rng, gain);
-}
-
-FeatureSpec one_hot_features(AgentOptions& o) {
+FeatureSpec sparse_features(AgentOptions& o) {
   FeatureSpec f = feature_spec(o.spec, o.parameters, 1);
-  if (f.encoding != Encoding::kCellOneHot)
-    throw std::invalid_argument("a2c: takes the one-hot input only (onehot=1)");
-  f.bumper = o.parameters.integer("bumper", 0) != 0;
-  if (f.bumper && f.frames < 2)
-    throw std::invalid_argument("a2c: bumper=1 needs observations of 2 frames or more");
+  if (f.encoding == Encoding::kGray)
+    throw std::invalid_argument("a2c: takes the one-hot or memory input only (onehot=1)");
   return f;
 }
 
@@ -43,13 +34,13 @@ A2c::A2c(AgentOptions& o)
                   .alpha = o.parameters.number("rms_alpha", 0.99),
                   .epsilon = o.parameters.number("rms_eps", 1e-5)}),
       rng_(o.seed),
-      features_(one_hot_features(o)) {
+      features_(sparse_features(o)) {
   nn::Rng init(o.seed ^ 0xA2C0A2C0ULL);
   // A small policy head starts the policy near uniform, as SB3's orthogonal init with gain
   // 0.01 does; the value head starts at the usual scale.
   policy_actions_ = policy_actions(o.spec, o.parameters);
-  actor_ = make_net(o, features_.inputs(), init, policy_actions_, 0.01);
-  critic_ = make_net(o, features_.inputs(), init, 1, 1.0);
+  actor_ = make_learner_net(features_, o.parameters, init, policy_actions_, 0.01);
+  critic_ = make_learner_net(features_, o.parameters, init, 1, 1.0);
   if (n_steps_ < 1) throw std::invalid_argument("a2c: n_steps must be at least 1");
   if (gae_lambda_ < 0 || gae_lambda_ > 1)
     throw std::invalid_argument("a2c: gae_lambda must be between 0 and 1");
@@ -59,8 +50,17 @@ void A2c::act(const Observations& observations, std::span<std::uint8_t> actions)
   const auto copies = static_cast<std::size_t>(observations.count);
   last_action_.resize(copies, -1);
   bumped_.resize(copies);
-  for (std::size_t i = 0; i < copies; ++i)
-    bumped_[i] = bumped_move(observations[static_cast<int>(i)], features_, last_action_[i]);
+  const bool memory = features_.encoding == Encoding::kMemory;
+  if (features_.bumper) {
+    previous_.resize(observations.data.size());
+    for (std::size_t i = 0; i < copies; ++i) {
+      const auto obs = observations[static_cast<int>(i)];
+      const std::span<std::uint8_t> prev(previous_.data() + i * observations.size,
+                                         observations.size);
+      bumped_[i] = bumped_move(obs, prev, features_, last_action_[i]);
+      if (memory) std::copy(obs.begin(), obs.end(), prev.begin());
+    }
+  }
   to_sparse_features(observations, features_, acting_, bumped_);
   const nn::Matrix p = nn::softmax_columns(actor_.forward(acting_, nn::Mode::kInference));
   for (int i = 0; i < observations.count; ++i) {
@@ -96,8 +96,9 @@ void A2c::observe(const Transition& t) {
     append_sparse_features(t.observations[i], features_, states_,
                            bumped_.empty() ? -1 : bumped_[static_cast<std::size_t>(i)]);
     if ((t.truncated[i] && !t.terminated[i]) || (last && !t.terminated[i])) {
-      append_sparse_features(t.next_observations[i], features_, bootstrap_,
-                             bumped_move(t.next_observations[i], features_, t.actions[i]));
+      append_sparse_features(
+          t.next_observations[i], features_, bootstrap_,
+          bumped_move(t.next_observations[i], t.observations[i], features_, t.actions[i]));
       bootstrap_samples_.push_back(steps_ * copies + i);
     }
     // A forced STOP (walled_in) is no choice of the policy's: it is learned from as a move

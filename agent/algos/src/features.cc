@@ -2,31 +2,105 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <stdexcept>
 
 namespace svc::agent {
 namespace {
 
-constexpr int kKinds = 5;
+constexpr int kKinds = 5;  // one-hot channels: the cell kinds but the robot
 
-// Grey level -> one-hot channel (SPEC.md's table), -1 for the robot and unknown levels.
+// Grey level -> one-hot channel (the Cell number, svc.proto's table), -1 for the robot and
+// levels that are no cell's.
 constexpr std::array<std::int8_t, 256> make_channels() {
   std::array<std::int8_t, 256> c{};
   for (auto& x : c) x = -1;
-  c[0] = 0;    // WALL
-  c[29] = 1;   // HEAVY_DIRT
-  c[150] = 2;  // DIRT
-  c[255] = 3;  // CLEAN
-  c[226] = 4;  // VISITED
+#define SVC_CHANNEL(constant, name, number, r, g, b, gray) \
+  if (number < kKinds) c[gray] = number;
+  SVC_V1_CELLS(SVC_CHANNEL)
+#undef SVC_CHANNEL
   return c;
 }
 constexpr auto kChannel = make_channels();
+constexpr int kWallChannel = v1::CELL_WALL;
+
+// The memory observation's planes (svc.proto, MemoryKind order).
+constexpr int kMemoryKinds = 6;
+constexpr int kCoarseKinds[] = {v1::MEMORY_KIND_UNKNOWN, v1::MEMORY_KIND_WALL,
+                                v1::MEMORY_KIND_DIRT};
+constexpr int kSummaries = 4;
+
+int memory_fine_inputs(const FeatureSpec& s) {
+  return kMemoryKinds * s.frame_cells + (s.bumper ? 4 : 0) + kSummaries;
+}
+
+void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::SparseBatch& out,
+                   int bumped) {
+  const int plane = s.frame_cells;
+  // Level 0: one-hot (bytes 0 or 255).
+  for (int kind = 0; kind < kMemoryKinds; ++kind) {
+    const std::uint8_t* p = obs.data() + kind * plane;
+    for (int cell = 0; cell < plane; ++cell)
+      if (p[cell]) out.add(kind * plane + cell);
+  }
+  int next = kMemoryKinds * plane;
+  if (s.bumper) {
+    if (bumped >= 0) out.add(next + bumped);
+    next += 4;
+  }
+  const int dirt = obs[static_cast<std::size_t>(kMemoryKinds * s.levels * plane)];
+  const int frontier = obs[static_cast<std::size_t>((kMemoryKinds * s.levels + 1) * plane)];
+  const double scale = 1.0 / std::log(256.0);
+  if (dirt == 0) out.add(next);
+  if (frontier == 0) out.add(next + 1);
+  if (dirt) out.add(next + 2, static_cast<nn::Scalar>(std::log1p(dirt) * scale));
+  if (frontier) out.add(next + 3, static_cast<nn::Scalar>(std::log1p(frontier) * scale));
+  next += kSummaries;
+  // Levels 1..: the coarse part.
+  constexpr nn::Scalar kByte = nn::Scalar(1) / nn::Scalar(255);
+  for (int level = 1; level < s.levels; ++level) {
+    for (int kind : kCoarseKinds) {
+      const std::uint8_t* p = obs.data() + (kMemoryKinds * level + kind) * plane;
+      for (int cell = 0; cell < plane; ++cell)
+        if (p[cell]) out.add(next + cell, static_cast<nn::Scalar>(p[cell]) * kByte);
+      next += plane;
+    }
+  }
+}
 
 }  // namespace
 
 int FeatureSpec::inputs() const {
-  return encoding == Encoding::kGray ? frames * frame_cells
-                                     : frames_used * frame_cells * kKinds + (bumper ? 4 : 0);
+  switch (encoding) {
+    case Encoding::kGray:
+      return frames * frame_cells;
+    case Encoding::kCellOneHot:
+      return frames_used * frame_cells * kKinds + (bumper ? 4 : 0);
+    case Encoding::kMemory:
+      return memory_fine_inputs(*this) +
+             static_cast<int>(std::size(kCoarseKinds)) * (levels - 1) * frame_cells;
+  }
+  return 0;
+}
+
+int FeatureSpec::split() const {
+  return encoding == Encoding::kMemory ? memory_fine_inputs(*this) : inputs();
+}
+
+int bumped_move(std::span<const std::uint8_t> observation, std::span<const std::uint8_t> previous,
+                const FeatureSpec& spec, int last_action) {
+  if (last_action < 0 || last_action > 3) return -1;
+  if (spec.encoding == Encoding::kMemory) {
+    const auto window = static_cast<std::size_t>(kMemoryKinds * spec.frame_cells);
+    if (previous.size() < window || observation.size() < window) return -1;
+    return std::equal(observation.begin(), observation.begin() + window, previous.begin())
+               ? last_action
+               : -1;
+  }
+  if (spec.frames < 2) return -1;
+  const auto* newest = observation.data() + (spec.frames - 1) * spec.frame_cells;
+  const auto* before = newest - spec.frame_cells;
+  return std::equal(newest, newest + spec.frame_cells, before) ? last_action : -1;
 }
 
 void to_features(std::span<const std::uint8_t> observation, nn::Matrix& out, Eigen::Index column) {
@@ -45,31 +119,28 @@ nn::Matrix to_features(const Observations& observations) {
 void to_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
                  nn::Matrix& out, Eigen::Index column) {
   if (spec.encoding == Encoding::kGray) return to_features(observation, out, column);
+  nn::SparseBatch one(spec.inputs());
+  append_sparse_features(observation, spec, one);
   auto col = out.col(column);
   col.setZero();
-  const int first = spec.frames - spec.frames_used;  // frames are oldest first
-  for (int f = 0; f < spec.frames_used; ++f) {
-    const std::uint8_t* frame = observation.data() + (first + f) * spec.frame_cells;
-    const Eigen::Index base = Eigen::Index{f} * spec.frame_cells * kKinds;
-    for (int cell = 0; cell < spec.frame_cells; ++cell) {
-      const int ch = kChannel[frame[cell]];
-      if (ch >= 0) col(base + Eigen::Index{ch} * spec.frame_cells + cell) = 1;
-    }
-  }
+  for (int k = one.begin(0); k < one.end(0); ++k) col(one.indices()[k]) = one.values()[k];
 }
 
-int bumped_move(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
-                int last_action) {
-  if (last_action < 0 || last_action > 3 || spec.frames < 2) return -1;
-  const auto* newest = observation.data() + (spec.frames - 1) * spec.frame_cells;
-  const auto* before = newest - spec.frame_cells;
-  return std::equal(newest, newest + spec.frame_cells, before) ? last_action : -1;
+nn::Matrix to_features(const Observations& observations, const FeatureSpec& spec) {
+  nn::Matrix out(spec.inputs(), observations.count);
+  for (int i = 0; i < observations.count; ++i) to_features(observations[i], spec, out, i);
+  return out;
 }
 
 void append_sparse_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
                             nn::SparseBatch& out, int bumped) {
-  if (spec.encoding != Encoding::kCellOneHot)
-    throw std::invalid_argument("sparse features need the one-hot encoding");
+  if (spec.encoding == Encoding::kGray)
+    throw std::invalid_argument("sparse features need the one-hot or memory encoding");
+  if (spec.encoding == Encoding::kMemory) {
+    append_memory(observation, spec, out, bumped);
+    out.end_column();
+    return;
+  }
   const int first = spec.frames - spec.frames_used;
   for (int f = 0; f < spec.frames_used; ++f) {
     const std::uint8_t* frame = observation.data() + (first + f) * spec.frame_cells;
@@ -83,13 +154,6 @@ void append_sparse_features(std::span<const std::uint8_t> observation, const Fea
   out.end_column();
 }
 
-bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
-  const std::uint8_t* frame = observation.data() + (spec.frames - 1) * spec.frame_cells;
-  const int c = spec.side / 2;
-  const auto wall = [&](int row, int col) { return kChannel[frame[row * spec.side + col]] == 0; };
-  return wall(c - 1, c) && wall(c, c - 1) && wall(c, c + 1) && wall(c + 1, c);
-}
-
 void to_sparse_features(const Observations& observations, const FeatureSpec& spec,
                         nn::SparseBatch& out, std::span<const int> bumped) {
   out.clear(spec.inputs());
@@ -98,10 +162,18 @@ void to_sparse_features(const Observations& observations, const FeatureSpec& spe
                            bumped.empty() ? -1 : bumped[static_cast<std::size_t>(i)]);
 }
 
-nn::Matrix to_features(const Observations& observations, const FeatureSpec& spec) {
-  nn::Matrix out(spec.inputs(), observations.count);
-  for (int i = 0; i < observations.count; ++i) to_features(observations[i], spec, out, i);
-  return out;
+bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
+  const int c = spec.side / 2;
+  if (spec.encoding == Encoding::kMemory) {
+    const std::uint8_t* wall = observation.data() + v1::MEMORY_KIND_WALL * spec.frame_cells;
+    const auto at = [&](int row, int col) { return wall[row * spec.side + col] != 0; };
+    return at(c - 1, c) && at(c, c - 1) && at(c, c + 1) && at(c + 1, c);
+  }
+  const std::uint8_t* frame = observation.data() + (spec.frames - 1) * spec.frame_cells;
+  const auto at = [&](int row, int col) {
+    return kChannel[frame[row * spec.side + col]] == kWallChannel;
+  };
+  return at(c - 1, c) && at(c, c - 1) && at(c, c + 1) && at(c + 1, c);
 }
 
 }  // namespace svc::agent

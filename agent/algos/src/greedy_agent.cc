@@ -9,8 +9,9 @@ GreedyAgent::GreedyAgent(AgentOptions& o) {
                                   ? ObservationEncoding::kCells
                                   : ObservationEncoding::kGray;
   planner_options_.prefer_isolated_dirt = o.parameters.integer("prefer_isolated_dirt", 1) != 0;
-  if (c.observation() == v1::OBSERVATION_MODE_RGB)
-    throw std::invalid_argument("greedy: needs the gray or cells observation, not rgb");
+  if (c.observation() == v1::OBSERVATION_MODE_RGB || c.observation() == v1::OBSERVATION_MODE_MEMORY)
+    throw std::invalid_argument(
+        "greedy: needs the gray or cells observation (it keeps its own map)");
   planners_.assign(static_cast<std::size_t>(o.num_copies), GreedyPlanner(planner_options_));
 }
 

@@ -16,10 +16,11 @@
 namespace svc::agent {
 namespace {
 
-FeatureSpec one_hot_features(AgentOptions& o) {
+FeatureSpec sparse_features(AgentOptions& o) {
   FeatureSpec f = feature_spec(o.spec, o.parameters, 1);
-  if (f.encoding != Encoding::kCellOneHot)
-    throw std::invalid_argument("reinforce: takes the one-hot input only (onehot=1)");
+  if (f.encoding == Encoding::kGray)
+    throw std::invalid_argument("reinforce: takes the one-hot or memory input only (onehot=1)");
+  if (f.bumper) throw std::invalid_argument("reinforce: has no bumper input (bumper=1)");
   return f;
 }
 
@@ -27,26 +28,24 @@ FeatureSpec one_hot_features(AgentOptions& o) {
 
 Reinforce::Reinforce(AgentOptions& o)
     : gamma_(o.parameters.number("gamma", 0.99)),
-      ent_coef_(o.parameters.number("ent_coef", 0.01)),
+      ent_coef_(o.parameters.number("ent_coef", 0.02)),
       reward_scale_(o.parameters.number("reward_scale", 0.1)),
       max_grad_norm_(o.parameters.number("max_grad_norm", 1.0)),
       horizon_(o.parameters.integer("horizon", 1000)),
       batch_steps_(o.parameters.integer("batch_steps", 512)),
       normalize_(o.parameters.integer("normalize_advantage", 1) != 0),
-      policy_optimizer_({.learning_rate = o.parameters.number("policy_lr", 2.5e-4)}),
+      policy_optimizer_({.learning_rate = o.parameters.number("policy_lr", 1e-4)}),
       value_optimizer_({.learning_rate = o.parameters.number("value_lr", 1e-3)}),
       rng_(o.seed),
-      features_(one_hot_features(o)),
+      features_(sparse_features(o)),
       observation_size_(static_cast<std::size_t>(observation_inputs(o.spec))),
       pending_(static_cast<std::size_t>(o.num_copies)) {
   if (horizon_ < 1 || batch_steps_ < 1)
     throw std::invalid_argument("reinforce: horizon and batch_steps must be at least 1");
-  const int h1 = o.parameters.integer("hidden1", 256);
-  const int h2 = o.parameters.integer("hidden2", 64);
   nn::Rng init(o.seed ^ 0x5E1F0CEULL);
   policy_ =
-      nn::make_mlp(features_.inputs(), {h1, h2}, policy_actions(o.spec, o.parameters), init, 0.01);
-  value_ = nn::make_mlp(features_.inputs(), {h1, h2}, 1, init, 1.0);
+      make_learner_net(features_, o.parameters, init, policy_actions(o.spec, o.parameters), 0.01);
+  value_ = make_learner_net(features_, o.parameters, init, 1, 1.0);
 }
 
 void Reinforce::act(const Observations& observations, std::span<std::uint8_t> actions) {

@@ -7,6 +7,7 @@
 
 #include "svc/agent/features.h"
 #include "svc/agent/parameters.h"
+#include "svc/nn/mlp.h"
 #include "svc/v1/svc.pb.h"
 
 namespace svc::agent {
@@ -30,14 +31,27 @@ inline int policy_actions(const v1::EnvSpec& spec, Parameters& p) {
   return p.integer("with_stop", 0) ? action_count(spec) : std::min(4, action_count(spec));
 }
 
-// The input encoding of the policy-gradient agents, from their parameters "onehot" (1: cell
-// kinds, 0: grey levels) and "frames" (one-hot: how many of the newest frames).
+// The input encoding of the learners: the memory encoding for the memory observation, else
+// from their parameters "onehot" (1: cell kinds, 0: grey levels) and "frames" (one-hot: how
+// many of the newest frames), and "bumper" (features.h).
 inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int default_frames) {
   FeatureSpec f;
   const auto& shape = spec.observation_shape();
-  if (shape.size() != 3 || spec.config().observation() == v1::OBSERVATION_MODE_RGB ||
-      spec.config().observation() == v1::OBSERVATION_MODE_CELLS)
-    throw std::invalid_argument("the agents need the gray observation [frames][side][side]");
+  const auto mode = spec.config().observation();
+  if (shape.size() != 3 || mode == v1::OBSERVATION_MODE_RGB || mode == v1::OBSERVATION_MODE_CELLS)
+    throw std::invalid_argument(
+        "the agents need the gray observation [frames][side][side] or the memory observation");
+  f.bumper = p.integer("bumper", 0) != 0;
+  if (mode == v1::OBSERVATION_MODE_MEMORY) {
+    f.encoding = Encoding::kMemory;
+    f.frames = f.frames_used = 1;
+    f.frame_cells = static_cast<int>(shape[1] * shape[2]);
+    f.side = static_cast<int>(shape[2]);
+    f.levels = (static_cast<int>(shape[0]) - 2) / 6;
+    if (f.levels < 1 || static_cast<int>(shape[0]) != 6 * f.levels + 2)
+      throw std::invalid_argument("memory observation: expected 6 x levels + 2 planes");
+    return f;
+  }
   f.frames = static_cast<int>(shape[0]);
   f.frame_cells = static_cast<int>(shape[1] * shape[2]);
   f.side = static_cast<int>(shape[2]);
@@ -45,7 +59,23 @@ inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int defa
   f.frames_used = p.integer("frames", std::min(default_frames, f.frames));
   if (f.frames_used < 1 || f.frames_used > f.frames)
     throw std::invalid_argument("parameter frames: between 1 and the observation's frames");
+  if (f.bumper && f.frames < 2)
+    throw std::invalid_argument("parameter bumper: needs observations of 2 frames or more");
   return f;
+}
+
+// A policy or value network of the policy-gradient learners: hidden1 and hidden2 ReLU units
+// (256, 64), or for the memory encoding a first layer split between the fine part (hidden1
+// units) and the coarse part (coarse_hidden, 64) - the coarse planes are dense, and a wide
+// layer over them would cost several times the rest of the network.
+inline nn::Sequential make_learner_net(const FeatureSpec& f, Parameters& p, nn::Rng& rng,
+                                       int outputs, double output_gain) {
+  const int h1 = p.integer("hidden1", 256);
+  const int h2 = p.integer("hidden2", 64);
+  if (f.encoding == Encoding::kMemory)
+    return nn::make_split_mlp(f.inputs(), f.split(), h1, p.integer("coarse_hidden", 64), {h2},
+                              outputs, rng, output_gain);
+  return nn::make_mlp(f.inputs(), {h1, h2}, outputs, rng, output_gain);
 }
 
 }  // namespace svc::agent

@@ -58,6 +58,7 @@ class A2c : public Agent {
   // Per copy: the action act() chose last (-1 at an episode's start), and the bumper input
   // of act()'s observation (bumped_move), which observe() learns from.
   std::vector<int> last_action_, bumped_;
+  std::vector<std::uint8_t> previous_;  // memory mode: act()'s last observation of each copy
 
   // The rollout so far, sample k = t * copies + i. `bootstrap` holds the next observations
   // whose values the returns need - truncated copies' final observations and, at the last

@@ -7,6 +7,13 @@
 //   middle of the range between robot (76) and visited (226) before it can even see a goal;
 //   one input per kind makes "dirt to the left" a single weight, and the policy-gradient
 //   agents learn in minutes what takes them hours on grey.
+// kMemory: the memory observation (svc.proto, OBSERVATION_MODE_MEMORY) in two parts. The fine
+//   part: level 0 (the window) as six 0/1 inputs per cell, the bumper (below) and the two
+//   summaries - reachable known dirt d and frontier f - as [d = 0], [f = 0], ln(1+d)/ln 256
+//   and ln(1+f)/ln 256. The coarse part: the UNKNOWN, WALL and DIRT planes of levels 1.. as
+//   byte/255 (where there is dirt, what is left to explore, and what stands in the way; the
+//   other kinds follow from them). The fine part is sparse and rich, the coarse part dense:
+//   split() is where the second begins, for a first layer that treats them apart.
 #pragma once
 
 #include <cstdint>
@@ -18,41 +25,46 @@
 
 namespace svc::agent {
 
-enum class Encoding { kGray, kCellOneHot };
+enum class Encoding { kGray, kCellOneHot, kMemory };
 
 struct FeatureSpec {
   Encoding encoding = Encoding::kGray;
-  int frames = 4;         // frames in the observation
-  int frame_cells = 121;  // cells of one frame
+  int frames = 4;         // frames in the observation (memory: 1)
+  int frame_cells = 121;  // cells of one frame (memory: of one plane)
   int side = 11;          // of one frame: 2 x view_radius + 1
   int frames_used = 4;    // one-hot: the newest frames encoded
-  // One-hot: four more inputs, the robot's bumper - "the move I tried last hit a wall" - one
-  // for each move (bumped_move below).
+  int levels = 0;         // memory: the observation's levels
+  // Four more inputs, the robot's bumper - "the move I tried last hit a wall" - one for each
+  // move (bumped_move below); one-hot and memory encodings.
   bool bumper = false;
   int inputs() const;
+  // Memory: the inputs of the fine part, [0, split()); the rest are the coarse part.
+  int split() const;
 };
 
-// The move whose bump the observation shows - `last_action` (0..3) when the newest two frames
-// are the same window, the robot having stayed where it was - or -1. (A real robot feels this
-// in its bumper. Without it, a policy that sees no dirt and a wall ahead sees the same state
-// after each bump, and may bump for the rest of the episode.)
-int bumped_move(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
-                int last_action);
+// The move whose bump the observation shows - `last_action` (0..3) when the robot stayed
+// where it was: the newest two frames are the same window (one-hot: `previous` is not needed)
+// or, in memory mode, the window's planes equal those of `previous`, the observation before
+// - or -1. (A real robot feels this in its bumper. Without it, a policy that sees no dirt
+// and a wall ahead sees the same state after each bump, and may bump for the rest of the
+// episode.)
+int bumped_move(std::span<const std::uint8_t> observation, std::span<const std::uint8_t> previous,
+                const FeatureSpec& spec, int last_action);
 
 nn::Matrix to_features(const Observations& observations, const FeatureSpec& spec);
 void to_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
                  nn::Matrix& out, Eigen::Index column);
 
-// The one-hot encoding as a sparse batch (one column per copy, the same inputs as above):
-// the first layer then adds one weight column per visible cell instead of a dense product.
-// `bumped` (with spec.bumper): each copy's bumped_move(), -1 for none.
+// The one-hot and memory encodings as a sparse batch (one column per copy, the same inputs
+// as above): the first layer then adds one weight column per entry instead of a dense
+// product. `bumped` (with spec.bumper): each copy's bumped_move(), -1 for none.
 void to_sparse_features(const Observations& observations, const FeatureSpec& spec,
                         nn::SparseBatch& out, std::span<const int> bumped = {});
 // Appends one observation's column to `out`.
 void append_sparse_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
                             nn::SparseBatch& out, int bumped = -1);
 
-// True when the newest frame shows a wall on all four sides of the robot: no move can do
+// True when the observation shows a wall on all four sides of the robot: no move can do
 // anything but hit one. The learners then STOP - the one action left that does not - since
 // with only the four moves a walled-in start (about one map in a hundred at 100 x 100) would
 // otherwise bump for the whole episode.

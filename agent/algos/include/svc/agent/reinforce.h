@@ -12,12 +12,13 @@
 // network), while the server steps. The advantages of a mini-batch are normalised to mean 0
 // and deviation 1 (normalize_advantage).
 //
-// Parameters: gamma 0.99, horizon 1000, policy_lr 2.5e-4 (a quarter of the whole-batch
-// REINFORCE's 1e-3: several mini-batches now follow one another on the same episodes),
-// value_lr 1e-3, batch_steps 512,
-// hidden1 256, hidden2 64, ent_coef 0.01, reward_scale 0.1 (learning only, as in a2c),
-// max_grad_norm 1, normalize_advantage 1, with_stop 0 (the four moves, as the random walk),
-// frames 1 (the one-hot input of features.h).
+// Parameters: gamma 0.99, horizon 1000, policy_lr 1e-4 and ent_coef 0.02 (the whole-batch
+// REINFORCE's 1e-3 and 0.01 collapsed onto pushing walls after ~6 M steps of 100 x 100 maps,
+// once many mini-batches follow one another on the same episodes), value_lr 1e-3,
+// batch_steps 512, hidden1 256, hidden2 64 (coarse_hidden 64 for the memory input),
+// reward_scale 0.1 (learning only, as in a2c), max_grad_norm 1, normalize_advantage 1,
+// with_stop 0 (the four moves, as the random walk), frames 1 (the one-hot or memory input of
+// features.h).
 #pragma once
 
 #include <vector>

@@ -14,4 +14,10 @@ namespace svc::nn {
 Sequential make_mlp(int inputs, const std::vector<int>& hidden, int outputs, Rng& rng,
                     double output_gain = 1.0);
 
+// The same with a SplitDense first layer: inputs [0, split) to `first_a` units, the other
+// `inputs - split` to `first_b`, both ReLU, then `hidden` and the output as above.
+Sequential make_split_mlp(int inputs, int split, int first_a, int first_b,
+                          const std::vector<int>& hidden, int outputs, Rng& rng,
+                          double output_gain = 1.0);
+
 }  // namespace svc::nn
