@@ -1,5 +1,7 @@
 #include "svc/agent/a2c.h"
 
+#include <algorithm>
+
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/returns.h"
@@ -30,7 +32,9 @@ A2c::A2c(AgentOptions& o)
       ent_coef_(o.parameters.number("ent_coef", 0.01)),
       max_grad_norm_(o.parameters.number("max_grad_norm", 0.5)),
       reward_scale_(o.parameters.number("reward_scale", 0.1)),
-      optimizer_({.learning_rate = o.parameters.number("lr", 7e-4),
+      lr_(o.parameters.number("lr", 7e-4)),
+      lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
+      optimizer_({.learning_rate = lr_,
                   .alpha = o.parameters.number("rms_alpha", 0.99),
                   .epsilon = o.parameters.number("rms_eps", 1e-5)}),
       rng_(o.seed),
@@ -44,6 +48,11 @@ A2c::A2c(AgentOptions& o)
   if (n_steps_ < 1) throw std::invalid_argument("a2c: n_steps must be at least 1");
   if (gae_lambda_ < 0 || gae_lambda_ > 1)
     throw std::invalid_argument("a2c: gae_lambda must be between 0 and 1");
+}
+
+void A2c::set_training_progress(double fraction) {
+  // lr_decay: linear to 0 over the planned steps, as RL Zoo's "lin_" schedules.
+  if (lr_decay_) optimizer_.set_learning_rate(lr_ * std::max(0.0, 1.0 - fraction));
 }
 
 void A2c::act(const Observations& observations, std::span<std::uint8_t> actions) {

@@ -55,6 +55,8 @@ Progress train(Agent& agent, RemoteVectorEnv& env, const TrainOptions& options) 
   while (progress.steps < options.steps) {
     if (options.interrupted && options.interrupted->load()) break;
     const Observations obs{current, copies, size};
+    agent.set_training_progress(static_cast<double>(progress.steps) /
+                                static_cast<double>(options.steps));
     agent.act(obs, actions);
     env.send_step(actions);
     agent.learn();  // while the server steps

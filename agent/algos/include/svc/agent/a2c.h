@@ -39,6 +39,7 @@ class A2c : public Agent {
   bool learns() const override { return true; }
   void set_training(bool training) override { training_ = training; }
   void set_deterministic(bool deterministic) override { deterministic_ = deterministic; }
+  void set_training_progress(double fraction) override;
   std::uint64_t updates() const override { return updates_; }
   void save(nn::CheckpointWriter& writer) override;
   void load(const nn::CheckpointReader& reader) override;
@@ -48,6 +49,8 @@ class A2c : public Agent {
 
   int n_steps_, policy_actions_ = 4;
   double gamma_, gae_lambda_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
+  double lr_;
+  bool lr_decay_;
   nn::Sequential actor_, critic_;
   nn::RmsProp optimizer_;
   nn::Rng rng_;

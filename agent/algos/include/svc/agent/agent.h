@@ -76,6 +76,10 @@ class Agent {
   // distribution over actions (random, greedy) ignore it.
   virtual void set_deterministic(bool /*deterministic*/) {}
 
+  // How far training has come, 0 at the start to 1 at the planned last step, told by the
+  // training loop before every act(): for schedules such as a learning rate decaying to 0.
+  virtual void set_training_progress(double /*fraction*/) {}
+
   // A learner learns from observe() only in training mode; evaluation freezes it.
   virtual bool learns() const { return false; }
   virtual void set_training(bool /*training*/) {}
