@@ -13,6 +13,14 @@ target_include_directories(svc_proto PUBLIC
 target_link_libraries(svc_proto PUBLIC protobuf::libprotobuf)
 set_target_properties(svc_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# svc-agent's checkpoint files (svc/checkpoint/v1/checkpoint.proto), for the network library.
+add_library(svc_checkpoint_proto STATIC svc/checkpoint/v1/checkpoint.proto)
+protobuf_generate(TARGET svc_checkpoint_proto LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${SVC_PROTO_GEN_DIR})
+target_include_directories(svc_checkpoint_proto PUBLIC ${SVC_PROTO_GEN_DIR})
+target_link_libraries(svc_checkpoint_proto PUBLIC protobuf::libprotobuf)
+
 # The Python module goes to <build>/python beside the svc_client package.
 set(SVC_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
 file(MAKE_DIRECTORY ${SVC_PYTHON_DIR})

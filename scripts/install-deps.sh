@@ -7,7 +7,7 @@ set -euo pipefail
 BUILD_PACKAGES=(
   build-essential cmake pkg-config git
   libzmq3-dev cppzmq-dev
-  libprotobuf-dev protobuf-compiler
+  libprotobuf-dev protobuf-compiler zlib1g-dev
   libeigen3-dev
   libpng-dev libgif-dev libopencv-dev
   libspdlog-dev libfmt-dev
@@ -19,9 +19,10 @@ BUILD_PACKAGES=(
 SERVER_LIBRARIES=(
   libzmq5 libprotobuf32 libspdlog1.10 libfmt9 libpng16-16
 )
-# What svc-agent loads besides: GIF films through giflib, videos through OpenCV's videoio.
+# What svc-agent loads besides: GIF films through giflib, videos through OpenCV's videoio,
+# checkpoints' CRC-32 through zlib.
 AGENT_LIBRARIES=(
-  libgif7 libopencv-core406 libopencv-imgproc406 libopencv-videoio406
+  zlib1g libgif7 libopencv-core406 libopencv-imgproc406 libopencv-videoio406
 )
 # The Python client, the comparison script and its plots.
 PYTHON_PACKAGES=(

@@ -1,5 +1,7 @@
 # svc_nn: the small feed-forward network library the agents train with (Eigen).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Checkpoints are a protobuf message (svc_checkpoint_proto) checksummed with zlib's CRC-32.
+find_package(ZLIB REQUIRED)
 
 set(SVC_NN_SOURCES
   src/rng.cc
@@ -15,10 +17,11 @@ set(SVC_NN_SOURCES
   src/sequential.cc
   src/mse.cc
   src/policy_gradient.cc
+  src/optimizer.cc
   src/adam.cc
   src/rmsprop.cc
   src/gradient.cc
-  src/checksum.cc
+  src/atomic_file.cc
   src/checkpoint.cc
 )
 list(APPEND SVC_NN_SOURCES src/mlp.cc)
@@ -30,4 +33,5 @@ set(SVC_NN_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include CACHE INTERNAL "svc_n
 add_library(svc_nn STATIC ${SVC_NN_SOURCES})
 add_library(svc::nn ALIAS svc_nn)
 target_include_directories(svc_nn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(svc_nn PUBLIC Eigen3::Eigen PRIVATE svc_warnings)
+target_link_libraries(svc_nn PUBLIC Eigen3::Eigen svc_checkpoint_proto PRIVATE ZLIB::ZLIB
+  svc_warnings)

@@ -160,14 +160,27 @@ void A2c::update() {
   steps_ = 0;
 }
 
+// The rollout in progress is not kept: a checkpoint is taken or resumed where the episodes in
+// flight are cut off anyway.
 void A2c::save(nn::CheckpointWriter& w) {
   w.add("actor", actor_);
   w.add("critic", critic_);
+  w.add("optimizer", optimizer_);
+  w.add("rng", rng_);
+  w.set_counter("updates", updates_);
 }
 
 void A2c::load(const nn::CheckpointReader& r) {
-  r.load("actor", actor_);
-  r.load("critic", critic_);
+  // The optimiser steps the actor's parameters, then the critic's (update()).
+  auto params = actor_.parameters();
+  for (auto& p : critic_.parameters()) params.push_back(p);
+  nn::Restore(r)
+      .network("actor", actor_)
+      .network("critic", critic_)
+      .optimizer("optimizer", optimizer_, params)
+      .rng("rng", rng_)
+      .counter("updates", updates_)
+      .apply();
 }
 
 }  // namespace svc::agent

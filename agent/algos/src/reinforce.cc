@@ -176,14 +176,26 @@ void Reinforce::update() {
   ++updates_;
 }
 
+// Episodes in progress and the batch not yet learned from are not kept: a checkpoint is taken
+// or resumed where the episodes in flight are cut off anyway.
 void Reinforce::save(nn::CheckpointWriter& w) {
   w.add("policy", policy_);
   w.add("value", value_);
+  w.add("policy_optimizer", policy_optimizer_);
+  w.add("value_optimizer", value_optimizer_);
+  w.add("rng", rng_);
+  w.set_counter("updates", updates_);
 }
 
 void Reinforce::load(const nn::CheckpointReader& r) {
-  r.load("policy", policy_);
-  r.load("value", value_);
+  nn::Restore(r)
+      .network("policy", policy_)
+      .network("value", value_)
+      .optimizer("policy_optimizer", policy_optimizer_, policy_.parameters())
+      .optimizer("value_optimizer", value_optimizer_, value_.parameters())
+      .rng("rng", rng_)
+      .counter("updates", updates_)
+      .apply();
 }
 
 }  // namespace svc::agent

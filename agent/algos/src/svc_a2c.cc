@@ -6,6 +6,7 @@
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/features.h"
+#include "svc/checkpoint/v1/checkpoint.pb.h"
 #include "svc/nn/checkpoint.h"
 #include "svc/nn/gradient.h"
 #include "svc/nn/mse.h"
@@ -187,20 +188,51 @@ void SvcA2c::train_batch() {
   ++updates_;
 }
 
+// Everything the next batch depends on is kept, the replay memory too (its tuples are
+// independent, so a resumed run samples from it as the interrupted one would have).
 void SvcA2c::save(nn::CheckpointWriter& w) {
   w.add("actor", actor_);
   w.add("critic.state", critic_.state_branch());
   w.add("critic.action", critic_.action_branch());
   w.add("critic.head", critic_.head());
+  w.add("target_actor", target_actor_);
+  w.add("target_critic.state", target_critic_.state_branch());
+  w.add("target_critic.action", target_critic_.action_branch());
+  w.add("target_critic.head", target_critic_.head());
+  w.add("actor_optimizer", actor_optimizer_);
+  w.add("critic_optimizer", critic_optimizer_);
+  w.add("rng", rng_);
+  w.set_counter("updates", updates_);
+  w.set_counter("vector_steps", vector_steps_);
+  memory_.save((*w.message().mutable_replay_memories())["memory"]);
 }
 
 void SvcA2c::load(const nn::CheckpointReader& r) {
-  r.load("actor", actor_);
-  r.load("critic.state", critic_.state_branch());
-  r.load("critic.action", critic_.action_branch());
-  r.load("critic.head", critic_.head());
-  copy_weights(target_actor_.parameters(), actor_.parameters());
-  copy_weights(target_critic_.parameters(), critic_.parameters());
+  const auto& memories = r.message().replay_memories();
+  const auto memory = memories.find("memory");
+  if (memory == memories.end())
+    throw nn::CheckpointError(r.path() + ": checkpoint has no replay memory 'memory'");
+  try {
+    memory_.check(memory->second);
+  } catch (const std::invalid_argument& e) {
+    throw nn::CheckpointError(r.path() + ": " + e.what());
+  }
+  nn::Restore(r)
+      .network("actor", actor_)
+      .network("critic.state", critic_.state_branch())
+      .network("critic.action", critic_.action_branch())
+      .network("critic.head", critic_.head())
+      .network("target_actor", target_actor_)
+      .network("target_critic.state", target_critic_.state_branch())
+      .network("target_critic.action", target_critic_.action_branch())
+      .network("target_critic.head", target_critic_.head())
+      .optimizer("actor_optimizer", actor_optimizer_, actor_.parameters())
+      .optimizer("critic_optimizer", critic_optimizer_, critic_.parameters())
+      .rng("rng", rng_)
+      .counter("updates", updates_)
+      .counter("vector_steps", vector_steps_)
+      .then([this, &saved = memory->second] { memory_.load(saved); })
+      .apply();
 }
 
 }  // namespace svc::agent

@@ -1,6 +1,7 @@
 #include "svc/nn/adam.h"
 
 #include <cmath>
+#include <iterator>
 
 namespace svc::nn {
 
@@ -26,6 +27,20 @@ void Adam::step(const std::vector<Parameter>& params) {
     v_[i] = b2 * v_[i] + (Scalar(1) - b2) * g.cwiseProduct(g);
     params[i].value->array() -= lr * m_[i].array() / (v_[i].array().sqrt() + eps);
   }
+}
+
+std::vector<Matrix> Adam::averages() const {
+  std::vector<Matrix> all = m_;
+  all.insert(all.end(), v_.begin(), v_.end());
+  return all;
+}
+
+void Adam::set_averages(std::vector<Matrix> averages) {
+  const auto half = static_cast<std::ptrdiff_t>(averages.size() / 2);
+  m_.assign(std::make_move_iterator(averages.begin()),
+            std::make_move_iterator(averages.begin() + half));
+  v_.assign(std::make_move_iterator(averages.begin() + half),
+            std::make_move_iterator(averages.end()));
 }
 
 }  // namespace svc::nn

@@ -10,6 +10,10 @@
 #include "svc/nn/rng.h"
 #include "svc/nn/scalar.h"
 
+namespace svc::checkpoint::v1 {
+class ReplayMemory;
+}  // namespace svc::checkpoint::v1
+
 namespace svc::agent {
 
 // A sample of the memory: the slots drawn (their observations through state() and
@@ -39,6 +43,13 @@ class ReplayMemory {
 
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return capacity_; }
+
+  // Checkpoints: every tuple and the ring's position. check() throws std::invalid_argument
+  // unless `saved` fits this memory (capacity and sizes); load() of a checked one replaces
+  // the contents, so sampling goes on as it would have.
+  void save(checkpoint::v1::ReplayMemory& out) const;
+  void check(const checkpoint::v1::ReplayMemory& saved) const;
+  void load(const checkpoint::v1::ReplayMemory& saved);
 
  private:
   std::size_t capacity_, observation_size_;

@@ -17,6 +17,12 @@ class Adam : public Optimizer {
   explicit Adam(AdamOptions options = {}) : options_(options) {}
   void step(const std::vector<Parameter>& params) override;
   void set_learning_rate(double lr) override { options_.learning_rate = lr; }
+  std::string_view kind() const override { return "adam"; }
+  int averages_per_parameter() const override { return 2; }
+  std::vector<Matrix> averages() const override;
+
+ protected:
+  void set_averages(std::vector<Matrix> averages) override;
 
  private:
   AdamOptions options_;

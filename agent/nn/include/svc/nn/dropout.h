@@ -21,6 +21,8 @@ class Dropout : public Layer {
   // is what a finite-difference check of a training-mode network needs.
   void reseed(std::uint64_t seed) { rng_.reseed(seed); }
   double rate() const { return rate_; }
+  // The mask stream itself, which a checkpoint keeps so a resumed run draws the same masks.
+  Rng& rng() { return rng_; }
 
  private:
   double rate_;

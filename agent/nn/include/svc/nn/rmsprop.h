@@ -2,6 +2,8 @@
 //   v = alpha * v + (1 - alpha) * g^2;  p -= lr * g / (sqrt(v) + eps),  v starting at 0.
 #pragma once
 
+#include <utility>
+
 #include "svc/nn/optimizer.h"
 
 namespace svc::nn {
@@ -17,6 +19,12 @@ class RmsProp : public Optimizer {
   explicit RmsProp(RmsPropOptions options = {}) : options_(options) {}
   void step(const std::vector<Parameter>& params) override;
   void set_learning_rate(double lr) override { options_.learning_rate = lr; }
+  std::string_view kind() const override { return "rmsprop"; }
+  int averages_per_parameter() const override { return 1; }
+  std::vector<Matrix> averages() const override { return v_; }
+
+ protected:
+  void set_averages(std::vector<Matrix> averages) override { v_ = std::move(averages); }
 
  private:
   RmsPropOptions options_;

@@ -3,6 +3,7 @@
 // so a seed would not give the same weights, dropout masks and actions everywhere.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace svc::nn {
@@ -19,6 +20,16 @@ class Rng {
   std::uint32_t below(std::uint32_t bound);
   // Standard normal by Box-Muller on our own uniforms.
   double normal();
+
+  // Everything the stream depends on, for checkpoints: a generator given another's state
+  // draws exactly what that one would have drawn next.
+  struct State {
+    std::array<std::uint64_t, 4> words{};
+    bool has_spare = false;
+    double spare = 0.0;
+  };
+  State state() const { return {{s_[0], s_[1], s_[2], s_[3]}, has_spare_, spare_}; }
+  void set_state(const State& state);
 
  private:
   std::uint64_t s_[4] = {};
