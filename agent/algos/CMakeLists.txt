@@ -13,6 +13,7 @@ add_library(svc_agents STATIC
   src/a2c.cc
   src/reinforce.cc
   src/returns.cc
+  src/resilient_vector_env.cc
   src/trainer.cc
   src/evaluator.cc
   src/greedy_agent.cc

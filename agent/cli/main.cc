@@ -2,7 +2,12 @@
 //
 //   svc-agent train --algo a2c --connect tcp://127.0.0.1:5555 --steps 200000 --envs 16
 //       --seed 1 --save a2c.ckpt --log a2c.csv --height 12 --width 12 --max-steps 200
+//   svc-agent train --resume a2c.ckpt --log a2c.csv --steps 400000
 //   svc-agent eval --algo a2c --load a2c.ckpt --episodes 100 --seed 1000 --csv eval.csv
+//
+// Exit codes: 0 done, 1 an error (a training run saves its checkpoint first), 2 a checkpoint
+// that cannot be read or used, 3 the servers were lost and did not come back in time
+// (checkpoint saved), 130 interrupted (checkpoint saved).
 #include <pthread.h>
 
 #include <CLI/CLI.hpp>
@@ -13,8 +18,10 @@
 #include <thread>
 
 #include "run.h"
+#include "svc/agent/resilient_vector_env.h"
 #include "svc/client/client.h"
 #include "svc/nn/checkpoint.h"
+#include "training_checkpoint.h"
 
 namespace {
 
@@ -44,7 +51,22 @@ void start_signal_thread() {
 struct EnvFlags {
   std::string height, width, generator, max_steps, collision;
   std::vector<std::string> sets, params;
+  bool any() const {
+    return !(height.empty() && width.empty() && generator.empty() && max_steps.empty() &&
+             collision.empty() && sets.empty());
+  }
 };
+
+// --resume continues the checkpoint's run: what the command line does not say comes from it.
+void take_run_settings(svc::agent::RunOptions& o, const CLI::App& cmd, const EnvFlags& f) {
+  const svc::nn::CheckpointReader reader(o.resume);
+  const svc::agent::RunSettings s = svc::agent::run_settings_of(reader);
+  if (cmd.count("--algo") == 0) o.algo = s.algo;
+  if (cmd.count("--envs") == 0) o.envs = s.envs;
+  if (cmd.count("--seed") == 0) o.seed = s.seed;
+  if (cmd.count("--steps") == 0) o.steps = s.target_steps;
+  if (!f.any()) o.config = s.config;
+}
 
 void add_common(CLI::App& cmd, svc::agent::RunOptions& o, EnvFlags& f) {
   cmd.add_option(
@@ -64,6 +86,9 @@ void add_common(CLI::App& cmd, svc::agent::RunOptions& o, EnvFlags& f) {
       ->capture_default_str();
   cmd.add_option("--seed", o.seed, "seed of the environments (copy i: seed + i) and the agent")
       ->capture_default_str();
+  cmd.add_option("--deadline", o.deadline_s, "seconds a server has to answer each request")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd.add_option("--set", f.sets, "environment configuration field, name=value (svc.proto names)");
   cmd.add_option("--param", f.params, "agent hyper-parameter, name=value (see README)");
   auto* cfg = cmd.add_option_group("environment");
@@ -101,11 +126,29 @@ int main(int argc, char** argv) {
 
   auto* t = app.add_subcommand("train", "train an agent, saving a checkpoint");
   add_common(*t, train, train_flags);
-  t->add_option("--steps", train.steps, "environment steps, all copies together")
+  t->add_option("--steps", train.steps,
+                "environment steps, all copies together, in the whole run (a resumed one too)")
       ->capture_default_str();
-  t->add_option("--save", train.save, "checkpoint to write at the end (and on SIGINT)");
-  t->add_option("--load", train.load, "checkpoint to continue from");
-  t->add_option("--log", train.log, "CSV of the progress lines");
+  t->add_option("--save", train.save,
+                "checkpoint to write at the end, on SIGINT and before exiting on an error");
+  auto* load =
+      t->add_option("--load", train.load,
+                    "start a new run from this checkpoint's weights, optimiser state and update "
+                    "count");
+  t->add_option("--resume", train.resume,
+                "continue the run of this checkpoint: its counters, optimiser and learning "
+                "curve; algorithm, copies, seed, environment and --steps default to the run's, "
+                "--save to this file")
+      ->excludes(load);
+  t->add_option("--save-every", train.save_every_s,
+                "also save the checkpoint every SECONDS, atomically, as training goes")
+      ->check(CLI::NonNegativeNumber);
+  t->add_option("--server-wait", train.server_wait_s,
+                "seconds to wait for a lost or restarting server before saving and exiting; "
+                "0: do not wait")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  t->add_option("--log", train.log, "CSV of the progress lines (continued by --resume)");
   t->add_option("--progress-every", train.report_every_s, "seconds between progress lines")
       ->capture_default_str();
 
@@ -133,6 +176,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (t->parsed()) {
+      if (!train.resume.empty()) take_run_settings(train, *t, train_flags);
       svc::agent::run_train(train, std::cout, &g_interrupted);
     } else {
       svc::agent::run_eval(eval, std::cout);
@@ -142,9 +186,12 @@ int main(int argc, char** argv) {
   } catch (const svc::nn::CheckpointError& err) {
     std::cerr << "svc-agent: checkpoint error: " << err.what() << "\n";
     return 2;
+  } catch (const svc::agent::ServerLostError& err) {
+    std::cerr << "svc-agent: " << err.what() << "\n";
+    return g_interrupted ? 130 : 3;
   } catch (const std::exception& err) {
     std::cerr << "svc-agent: " << err.what() << "\n";
-    return 1;
+    return g_interrupted ? 130 : 1;
   }
   return g_interrupted ? 130 : 0;
 }

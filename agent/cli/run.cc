@@ -1,8 +1,9 @@
 #include "run.h"
 
+#include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 
@@ -11,11 +12,21 @@
 #include "svc/client/vector_env.h"
 #include "svc/nn/checkpoint.h"
 #include "svc/record/episode_recorder.h"
+#include "training_checkpoint.h"
+#include "training_log.h"
 
 namespace svc::agent {
 namespace {
 
-// The clients and the vector handle spread over them.
+ClientOptions client_options(const RunOptions& o, const std::string& role = "") {
+  if (!(o.deadline_s > 0)) throw std::invalid_argument("--deadline must be positive");
+  ClientOptions co;
+  co.client_name = "svc-agent " + o.algo + role;
+  co.deadline = std::chrono::milliseconds(static_cast<std::int64_t>(o.deadline_s * 1000));
+  return co;
+}
+
+// The clients and the vector handle spread over them (evaluation).
 struct Connection {
   std::vector<std::unique_ptr<Client>> clients;
   std::unique_ptr<RemoteVectorEnv> env;
@@ -25,44 +36,30 @@ struct Connection {
     if (o.envs < 1) throw std::invalid_argument("--envs must be at least 1");
     std::vector<Client*> raw;
     for (const auto& endpoint : o.connect) {
-      ClientOptions co;
-      co.client_name = "svc-agent " + o.algo;
-      clients.push_back(std::make_unique<Client>(endpoint, co));
+      clients.push_back(std::make_unique<Client>(endpoint, client_options(o)));
       raw.push_back(clients.back().get());
     }
-    // Same-step autoreset: an ended copy's last observation arrives beside the new first one,
-    // which is what bootstrapping a truncated episode needs.
+    // Same-step autoreset: an ended copy's last observation arrives beside the new first one.
     env = std::make_unique<RemoteVectorEnv>(raw, o.config, o.envs, o.seed,
                                             v1::AUTORESET_MODE_SAME_STEP);
   }
 };
 
-std::string shape_text(const v1::EnvSpec& spec) {
-  std::string s;
-  for (auto d : spec.observation_shape()) {
-    if (!s.empty()) s += 'x';
-    s += std::to_string(d);
-  }
-  return s;
-}
-
 // The agent, fresh or from a checkpoint whose algorithm and observation must match.
 // `used` receives the parameters in force (each agent's defaults included), for checkpoints.
 std::unique_ptr<Agent> make_agent(const RunOptions& o, const v1::EnvSpec& spec, int copies,
-                                  Parameters* used = nullptr) {
+                                  const nn::CheckpointReader* reader, Parameters* used = nullptr) {
   AgentOptions ao;
   ao.spec = spec;
   ao.num_copies = copies;
   ao.seed = o.seed;
-  std::unique_ptr<nn::CheckpointReader> reader;
-  if (!o.load.empty()) {
-    reader = std::make_unique<nn::CheckpointReader>(o.load);
+  if (reader) {
     const std::string& algo = reader->get("algorithm");
     if (algo != o.algo)
-      throw nn::CheckpointError(o.load + ": checkpoint of algorithm '" + algo + "', not '" +
+      throw nn::CheckpointError(reader->path() + ": checkpoint of algorithm '" + algo + "', not '" +
                                 o.algo + "'");
     if (reader->get("observation_shape") != shape_text(spec))
-      throw nn::CheckpointError(o.load + ": checkpoint for observations " +
+      throw nn::CheckpointError(reader->path() + ": checkpoint for observations " +
                                 reader->get("observation_shape") + ", the environment gives " +
                                 shape_text(spec));
     // The checkpoint's parameters (its architecture among them), then the command line's.
@@ -77,16 +74,24 @@ std::unique_ptr<Agent> make_agent(const RunOptions& o, const v1::EnvSpec& spec, 
   return agent;
 }
 
-void save_checkpoint(const RunOptions& o, Agent& agent, const v1::EnvSpec& spec,
-                     const Parameters& parameters) {
-  nn::CheckpointWriter w;
-  w.set("algorithm", o.algo);
-  w.set("parameters", parameters.text());
-  w.set("observation_shape", shape_text(spec));
-  w.set("num_actions", std::to_string(spec.num_actions()));
-  w.set("env_config", spec.config().ShortDebugString());
-  agent.save(w);
-  w.save(o.save);
+std::unique_ptr<nn::CheckpointReader> read_checkpoint(const std::string& path) {
+  return path.empty() ? nullptr : std::make_unique<nn::CheckpointReader>(path);
+}
+
+std::string progress_line(const std::string& algo, const Progress& p) {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "[%s] steps %llu  %.0f steps/s  updates %llu (%.1f/s)  episodes %llu  "
+                "return %.2f  dirt_cleaned %.3f  efficiency %.3f",
+                algo.c_str(), static_cast<unsigned long long>(p.steps), p.steps_per_s,
+                static_cast<unsigned long long>(p.updates), p.updates_per_s,
+                static_cast<unsigned long long>(p.episodes), p.mean_return, p.mean_dirt_cleaned,
+                p.mean_efficiency);
+  std::string s = line;
+  if (p.dropped_episodes > 0)
+    s += "  dropped " + std::to_string(p.dropped_episodes) + " (" + std::to_string(p.reconnects) +
+         " reconnects)";
+  return s + "\n";
 }
 
 }  // namespace
@@ -100,47 +105,76 @@ Registry& default_registry() {
   return *r;
 }
 
-Progress run_train(const RunOptions& o, std::ostream& out, const std::atomic<bool>* interrupted) {
-  Connection c(o);
-  const v1::EnvSpec& spec = c.env->spec();
-  Parameters used;
-  auto agent = make_agent(o, spec, c.env->num_copies(), &used);
-
-  std::unique_ptr<std::ofstream> log;
-  if (!o.log.empty()) {
-    log = std::make_unique<std::ofstream>(o.log, std::ios::trunc);
-    if (!*log) throw std::runtime_error(o.log + ": cannot open for writing");
-    *log << "seconds,steps,steps_per_s,updates,updates_per_s,episodes,mean_return,"
-            "mean_dirt_cleaned,mean_efficiency\n";
+Progress run_train(const RunOptions& options, std::ostream& out,
+                   const std::atomic<bool>* interrupted) {
+  RunOptions o = options;
+  if (!o.resume.empty() && !o.load.empty())
+    throw std::invalid_argument(
+        "--resume and --load exclude each other (--resume continues a run, --load starts a new "
+        "one from a checkpoint's weights)");
+  if (o.save_every_s < 0 || o.server_wait_s < 0)
+    throw std::invalid_argument("--save-every and --server-wait must not be negative");
+  if (o.save_every_s > 0 && o.save.empty() && o.resume.empty())
+    throw std::invalid_argument("--save-every needs --save (or --resume)");
+  const auto reader = read_checkpoint(o.resume.empty() ? o.load : o.resume);
+  RunState state;
+  if (!o.resume.empty()) {
+    state = run_state_of(*reader);
+    if (o.save.empty()) o.save = o.resume;
   }
+
+  Recovery recovery;
+  recovery.wait = std::chrono::milliseconds(static_cast<std::int64_t>(o.server_wait_s * 1000));
+  recovery.interrupted = interrupted;
+  recovery.log = [&out, algo = o.algo](const std::string& line) {
+    out << "[" << algo << "] " << line << "\n" << std::flush;
+  };
+  ResilientVectorEnv env(o.connect, client_options(o), o.config, o.envs, o.seed, recovery);
+  const v1::EnvSpec& spec = env.spec();
+  Parameters used;
+  auto agent = make_agent(o, spec, env.num_copies(), reader.get(), &used);
+  if (!o.resume.empty())
+    out << "[" << o.algo << "] resuming " << o.resume << " at step " << state.steps << " (episodes "
+        << state.window.total() << ", updates " << agent->updates() << ")\n";
+
+  std::unique_ptr<TrainingLog> log;
+  if (!o.log.empty())
+    log = std::make_unique<TrainingLog>(
+        o.log, o.resume.empty() ? std::nullopt : std::optional<std::uint64_t>(state.steps));
+  auto save = [&](const RunState& s) { save_training_checkpoint(o, *agent, spec, used, &s); };
+
   TrainOptions t;
   t.steps = o.steps;
   t.seed = o.seed;
   t.report_every_s = o.report_every_s;
   t.interrupted = interrupted;
   t.report = [&](const Progress& p) {
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "[%s] steps %llu  %.0f steps/s  updates %llu (%.1f/s)  episodes %llu  "
-                  "return %.2f  dirt_cleaned %.3f  efficiency %.3f\n",
-                  o.algo.c_str(), static_cast<unsigned long long>(p.steps), p.steps_per_s,
-                  static_cast<unsigned long long>(p.updates), p.updates_per_s,
-                  static_cast<unsigned long long>(p.episodes), p.mean_return, p.mean_dirt_cleaned,
-                  p.mean_efficiency);
-    out << line << std::flush;
-    if (log) {
-      std::snprintf(line, sizeof line, "%.3f,%llu,%.1f,%llu,%.2f,%llu,%.6g,%.6g,%.6g\n", p.seconds,
-                    static_cast<unsigned long long>(p.steps), p.steps_per_s,
-                    static_cast<unsigned long long>(p.updates), p.updates_per_s,
-                    static_cast<unsigned long long>(p.episodes), p.mean_return, p.mean_dirt_cleaned,
-                    p.mean_efficiency);
-      *log << line << std::flush;
-    }
+    out << progress_line(o.algo, p) << std::flush;
+    if (log) log->write(p);
   };
-  const Progress p = train(*agent, *c.env, t);
+  if (!o.save.empty() && o.save_every_s > 0) {
+    t.save_every_s = o.save_every_s;
+    t.save = save;
+  }
+  Progress p;
+  try {
+    p = train(*agent, env, t, state);
+  } catch (const std::exception& e) {
+    // Whatever went wrong, what was learned up to the last step is kept.
+    if (!o.save.empty()) {
+      try {
+        save(state);
+        out << "[" << o.algo << "] error at step " << state.steps << ": saved " << o.save << "\n";
+      } catch (const std::exception& not_saved) {
+        out << "[" << o.algo << "] error at step " << state.steps
+            << ", and not saved: " << not_saved.what() << "\n";
+      }
+    }
+    throw;
+  }
   if (interrupted && interrupted->load()) out << "interrupted: saving the checkpoint\n";
   if (!o.save.empty()) {
-    save_checkpoint(o, *agent, spec, used);
+    save(state);
     out << "saved " << o.save << "\n";
   }
   return p;
@@ -159,13 +193,12 @@ std::string film_caption(const std::string& algo, const Info& info) {
 // after the last, each with its caption. Autoreset is disabled so the last frame shows the
 // ended episode.
 void record_episode(const RunOptions& o, std::ostream& out) {
-  ClientOptions co;
-  co.client_name = "svc-agent " + o.algo + " (recording)";
-  Client client(o.connect.front(), co);
+  Client client(o.connect.front(), client_options(o, " (recording)"));
   RunOptions one = o;
   one.envs = 1;
   RemoteVectorEnv env(client, o.config, 1, o.seed, v1::AUTORESET_MODE_DISABLED);
-  auto agent = make_agent(one, env.spec(), 1);
+  const auto reader = read_checkpoint(o.load);
+  auto agent = make_agent(one, env.spec(), 1, reader.get());
   agent->set_training(false);
   agent->set_deterministic(o.deterministic);
   record::RecorderOptions ro;
@@ -211,7 +244,8 @@ std::vector<EpisodeResult> run_eval(const RunOptions& o, std::ostream& out) {
   RunOptions eo = o;
   eo.envs = std::min(o.envs, o.episodes);
   Connection c(eo);
-  auto agent = make_agent(eo, c.env->spec(), c.env->num_copies());
+  const auto reader = read_checkpoint(o.load);
+  auto agent = make_agent(eo, c.env->spec(), c.env->num_copies(), reader.get());
   if (agent->learns() && o.load.empty())
     out << "note: evaluating an untrained " << o.algo << " (no --load)\n";
   agent->set_deterministic(o.deterministic);

@@ -22,9 +22,13 @@ struct RunOptions {
   std::uint64_t seed = 0;
   v1::EnvConfig config;
   Parameters parameters;
+  double deadline_s = 10;  // of every request to a server
   // train
-  std::uint64_t steps = 100000;
+  std::uint64_t steps = 100000;  // the run's total (a resumed run's earlier steps included)
   std::string save, log, load;
+  std::string resume;          // continue the run of this checkpoint; `save` defaults to it
+  double save_every_s = 0;     // also save every this many seconds; 0: only at the end
+  double server_wait_s = 300;  // wait this long for a lost server; 0: save and fail at once
   double report_every_s = 5.0;
   // eval
   int episodes = 10;
@@ -37,8 +41,11 @@ struct RunOptions {
 // A registry holding the built-in agents.
 Registry& default_registry();
 
-// Trains and, with `save`, writes the checkpoint (also when interrupted). Progress lines go to
-// `out`, the same to the `log` CSV.
+// Trains and, with `save`, writes the checkpoint: every `save_every_s`, at the end, when
+// interrupted, and before an error leaves (the error is then rethrown; a lost server is a
+// ServerLostError). Progress lines go to `out`, the same to the `log` CSV. With `resume`
+// the agent, its optimisers and the run's counters come from that checkpoint, the log
+// continues, and training goes on to `steps` in all.
 Progress run_train(const RunOptions& options, std::ostream& out,
                    const std::atomic<bool>* interrupted = nullptr);
 

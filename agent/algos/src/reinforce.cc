@@ -6,6 +6,7 @@
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/returns.h"
+#include "svc/checkpoint/v1/checkpoint.pb.h"
 #include "svc/nn/checkpoint.h"
 #include "svc/nn/gradient.h"
 #include "svc/nn/mlp.h"
@@ -176,8 +177,9 @@ void Reinforce::update() {
   ++updates_;
 }
 
-// Episodes in progress and the batch not yet learned from are not kept: a checkpoint is taken
-// or resumed where the episodes in flight are cut off anyway.
+// The pool of samples with final returns is kept, so a resumed run learns from them as the
+// interrupted one would have; the steps of episodes still in progress are not (a checkpoint
+// is taken or resumed where the episodes in flight are cut off anyway).
 void Reinforce::save(nn::CheckpointWriter& w) {
   w.add("policy", policy_);
   w.add("value", value_);
@@ -185,9 +187,25 @@ void Reinforce::save(nn::CheckpointWriter& w) {
   w.add("value_optimizer", value_optimizer_);
   w.add("rng", rng_);
   w.set_counter("updates", updates_);
+  checkpoint::v1::SamplePool& pool = (*w.message().mutable_sample_pools())["pool"];
+  pool.set_observation_size(observation_size_);
+  pool.set_observations(reinterpret_cast<const char*>(pool_.observations.data()),
+                        pool_.observations.size());
+  pool.set_actions(reinterpret_cast<const char*>(pool_.actions.data()), pool_.actions.size());
+  pool.mutable_returns()->Assign(pool_.returns.begin(), pool_.returns.end());
 }
 
 void Reinforce::load(const nn::CheckpointReader& r) {
+  const auto& pools = r.message().sample_pools();
+  const auto it = pools.find("pool");
+  if (it == pools.end())
+    throw nn::CheckpointError(r.path() + ": checkpoint has no sample pool 'pool'");
+  const checkpoint::v1::SamplePool& saved = it->second;
+  const auto n = static_cast<std::size_t>(saved.returns_size());
+  if (saved.observation_size() != observation_size_ || saved.actions().size() != n ||
+      saved.observations().size() != n * observation_size_)
+    throw nn::CheckpointError(r.path() + ": sample pool of " + std::to_string(n) +
+                              " returns does not match its observations and actions");
   nn::Restore(r)
       .network("policy", policy_)
       .network("value", value_)
@@ -195,6 +213,11 @@ void Reinforce::load(const nn::CheckpointReader& r) {
       .optimizer("value_optimizer", value_optimizer_, value_.parameters())
       .rng("rng", rng_)
       .counter("updates", updates_)
+      .then([this, &saved] {
+        pool_.observations.assign(saved.observations().begin(), saved.observations().end());
+        pool_.actions.assign(saved.actions().begin(), saved.actions().end());
+        pool_.returns.assign(saved.returns().begin(), saved.returns().end());
+      })
       .apply();
 }
 

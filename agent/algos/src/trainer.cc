@@ -1,8 +1,9 @@
 #include "svc/agent/trainer.h"
 
 #include <chrono>
-#include <stdexcept>
 #include <vector>
+
+#include "svc/agent/continuation_seed.h"
 
 namespace svc::agent {
 
@@ -10,6 +11,12 @@ void EpisodeWindow::add(const Info& info) {
   recent_.push_back(info);
   if (recent_.size() > capacity_) recent_.pop_front();
   ++total_;
+}
+
+void EpisodeWindow::restore(std::deque<Info> recent, std::uint64_t total) {
+  while (recent.size() > capacity_) recent.pop_front();
+  recent_ = std::move(recent);
+  total_ = total;
 }
 
 void EpisodeWindow::fill(Progress& p) const {
@@ -27,32 +34,40 @@ void EpisodeWindow::fill(Progress& p) const {
   p.mean_efficiency = e / n;
 }
 
-Progress train(Agent& agent, RemoteVectorEnv& env, const TrainOptions& options) {
-  if (env.spec().autoreset() != v1::AUTORESET_MODE_SAME_STEP)
-    throw std::invalid_argument("train: the vector environment must use same-step autoreset");
+Progress train(Agent& agent, ResilientVectorEnv& env, const TrainOptions& options,
+               RunState& state) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  auto last_report = start;
+  auto last_report = start, last_save = start;
   const int copies = env.num_copies();
   const std::size_t size = env.observation_size();
+  const RunState before = state;
+  const std::uint64_t updates_before = agent.updates();
 
   agent.set_training(true);
-  std::vector<std::uint8_t> current(env.reset(options.seed).observations);
+  const std::uint64_t seed =
+      state.steps == 0 ? options.seed : continuation_seed(options.seed, state.steps);
+  std::vector<std::uint8_t> current(env.reset(seed).observations);
   std::vector<std::uint8_t> next(current.size()), actions(copies);
-  EpisodeWindow window;
   Progress progress;
-  const std::uint64_t updates_at_start = agent.updates();
+  std::uint64_t reported_at = ~std::uint64_t{0};
 
   auto fill = [&](Clock::time_point now) {
-    progress.seconds = std::chrono::duration<double>(now - start).count();
+    const double session = std::chrono::duration<double>(now - start).count();
+    progress.steps = state.steps;
+    progress.seconds = state.seconds;
     progress.updates = agent.updates();
-    progress.steps_per_s = progress.seconds > 0 ? progress.steps / progress.seconds : 0;
-    progress.updates_per_s =
-        progress.seconds > 0 ? (progress.updates - updates_at_start) / progress.seconds : 0;
-    window.fill(progress);
+    progress.steps_per_s = session > 0 ? (state.steps - before.steps) / session : 0;
+    progress.updates_per_s = session > 0 ? (progress.updates - updates_before) / session : 0;
+    progress.dropped_episodes = state.dropped_episodes;
+    progress.reconnects = state.reconnects;
+    state.window.fill(progress);
+  };
+  auto due = [](Clock::time_point now, Clock::time_point last, double every) {
+    return std::chrono::duration<double>(now - last).count() >= every;
   };
 
-  while (progress.steps < options.steps) {
+  while (state.steps < options.steps) {
     if (options.interrupted && options.interrupted->load()) break;
     const Observations obs{current, copies, size};
     agent.set_training_progress(static_cast<double>(progress.steps) /
@@ -62,23 +77,34 @@ Progress train(Agent& agent, RemoteVectorEnv& env, const TrainOptions& options) 
     agent.learn();  // while the server steps
     const Batch& b = env.receive_step();
     where_actions_led(b, size, next);
-    for (const Info& ended : b.final_infos) window.add(ended);
+    // The episodes a lost server took with it did not finish: they are counted apart.
+    if (!env.dropped())
+      for (const Info& ended : b.final_infos) state.window.add(ended);
     agent.observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
                              Observations{next, copies, size}});
     current = b.observations;
-    progress.steps += static_cast<std::uint64_t>(copies);
 
     const auto now = Clock::now();
-    if (options.report &&
-        std::chrono::duration<double>(now - last_report).count() >= options.report_every_s) {
+    state.steps += static_cast<std::uint64_t>(copies);
+    state.seconds = before.seconds + std::chrono::duration<double>(now - start).count();
+    state.dropped_episodes = before.dropped_episodes + env.dropped_episodes();
+    state.reconnects = before.reconnects + env.reconnects();
+    if (options.report && due(now, last_report, options.report_every_s)) {
       fill(now);
       options.report(progress);
       last_report = now;
+      reported_at = state.steps;
+    }
+    if (options.save && options.save_every_s > 0 && due(now, last_save, options.save_every_s)) {
+      agent.learn();  // what this step completed, so the checkpoint holds it
+      options.save(state);
+      last_save = Clock::now();
     }
   }
   agent.learn();  // what the last step completed
   fill(Clock::now());
-  if (options.report) options.report(progress);
+  // The final line, unless the last step's line was just printed.
+  if (options.report && reported_at != state.steps) options.report(progress);
   return progress;
 }
 

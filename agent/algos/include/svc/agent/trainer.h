@@ -10,16 +10,18 @@
 #include <functional>
 
 #include "svc/agent/agent.h"
-#include "svc/client/vector_env.h"
+#include "svc/agent/resilient_vector_env.h"
 
 namespace svc::agent {
 
 struct Progress {
-  std::uint64_t steps = 0;  // environment steps, all copies together
-  double seconds = 0, steps_per_s = 0, updates_per_s = 0;
+  std::uint64_t steps = 0;  // environment steps, all copies together, over all sessions
+  double seconds = 0;       // training time over all sessions
+  double steps_per_s = 0, updates_per_s = 0;  // in this session
   std::uint64_t episodes = 0, updates = 0;
   // Means over the last (up to) 100 finished episodes.
   double mean_return = 0, mean_dirt_cleaned = 0, mean_efficiency = 0;
+  std::uint64_t dropped_episodes = 0, reconnects = 0;  // lost to server failures
 };
 
 // The rolling window behind Progress' means.
@@ -29,6 +31,9 @@ class EpisodeWindow {
   void add(const Info& info);
   void fill(Progress& progress) const;
   std::uint64_t total() const { return total_; }
+  const std::deque<Info>& recent() const { return recent_; }
+  // A resumed run's window: its last episodes (oldest first) and how many there were.
+  void restore(std::deque<Info> recent, std::uint64_t total);
 
  private:
   std::size_t capacity_;
@@ -36,15 +41,30 @@ class EpisodeWindow {
   std::uint64_t total_ = 0;
 };
 
+// How far a run has come, apart from the agent's own state: what a checkpoint keeps so that
+// a resumed run (and its learning curve) goes on from there.
+struct RunState {
+  std::uint64_t steps = 0;
+  double seconds = 0;
+  EpisodeWindow window;
+  std::uint64_t dropped_episodes = 0, reconnects = 0;
+};
+
 struct TrainOptions {
-  std::uint64_t steps = 100000;
-  std::uint64_t seed = 0;  // the first reset's seed (copy i: seed + i)
+  std::uint64_t steps = 100000;  // the run's total, sessions before a resume included
+  std::uint64_t seed = 0;        // the first reset's seed (copy i: seed + i)
   double report_every_s = 5.0;
   std::function<void(const Progress&)> report;     // every report_every_s and at the end
+  double save_every_s = 0;                         // 0: never
+  std::function<void(const RunState&)> save;       // every save_every_s, between two steps
   const std::atomic<bool>* interrupted = nullptr;  // checked between steps
 };
 
-// Returns the final progress. Stops early, between two steps, when *interrupted is set.
-Progress train(Agent& agent, RemoteVectorEnv& env, const TrainOptions& options);
+// Trains from `state` (a new run: all zero) until state.steps reaches options.steps and
+// returns the final progress. `state` is brought up to date after every step, so whatever
+// ends the run - an interruption, an exception - leaves in it the state of the last step the
+// agent observed. A resumed run (state.steps > 0) starts new episodes (continuation_seed.h).
+// Stops early, between two steps, when *interrupted is set.
+Progress train(Agent& agent, ResilientVectorEnv& env, const TrainOptions& options, RunState& state);
 
 }  // namespace svc::agent

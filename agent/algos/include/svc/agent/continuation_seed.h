@@ -1,0 +1,24 @@
+// The seed of the episodes a run starts when it cannot go on with the ones it had: after
+// `--resume`, or after the server was lost and its handles were made again. The server cannot
+// put a copy back where its stream was, so the run takes new maps; they come from a 64-bit
+// mix of the run's seed and how far it had come, which neither repeats the maps of the run's
+// start (seed + i) nor meets the held-out maps an evaluation uses (a seed + a small offset)
+// except by a 1-in-2^64 chance.
+#pragma once
+
+#include <cstdint>
+
+namespace svc::agent {
+
+inline std::uint64_t continuation_seed(std::uint64_t seed, std::uint64_t steps) {
+  // SplitMix64's finaliser, twice: neighbouring (seed, steps) pairs land far apart.
+  auto mix = [](std::uint64_t z) {
+    z += 0x9E3779B97F4A7C15ULL;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  };
+  return mix(mix(seed) ^ steps);
+}
+
+}  // namespace svc::agent

@@ -1,0 +1,247 @@
+// svc-agent train keeps what it learned: --resume continues a run (steps, updates, episodes
+// and the learning-curve CSV), --save-every leaves a whole checkpoint however the process
+// dies, a server killed and restarted under a run costs only the episodes in flight, and a
+// server that never comes back ends the run with its checkpoint saved, within the bound.
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "agent_process.h"
+#include "eventually.h"
+#include "server_fixture.h"
+#include "svc/checkpoint/v1/checkpoint.pb.h"
+#include "svc/nn/checkpoint.h"
+#include "training_log.h"
+
+using namespace svc::agent;
+using namespace std::chrono_literals;
+using svc::testing::eventually;
+using svc::testing::ServerProcess;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (fs::temp_directory_path() /
+          ("svc_resume_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+struct Row {
+  double seconds;
+  std::uint64_t steps, updates, episodes, dropped;
+};
+
+// The rows of a --log CSV; its header must be the one and only header.
+std::vector<Row> read_log(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  REQUIRE(line == TrainingLog::header());
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    REQUIRE(f.size() == 11);
+    rows.push_back({std::stod(f[0]), std::stoull(f[1]), std::stoull(f[3]), std::stoull(f[5]),
+                    std::stoull(f[9])});
+  }
+  return rows;
+}
+
+// Steps strictly increase, episodes, updates and seconds never go back: no jump anywhere.
+void require_continuous(const std::vector<Row>& rows) {
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    CAPTURE(i, rows[i - 1].steps, rows[i].steps);
+    REQUIRE(rows[i].steps > rows[i - 1].steps);
+    REQUIRE(rows[i].episodes >= rows[i - 1].episodes);
+    REQUIRE(rows[i].updates >= rows[i - 1].updates);
+    REQUIRE(rows[i].seconds >= rows[i - 1].seconds);
+  }
+}
+
+std::vector<std::string> train_args(const std::string& endpoint, const std::string& ckpt,
+                                    std::vector<std::string> more) {
+  std::vector<std::string> a = {
+      "train",      "--algo",      "a2c", "--connect",        endpoint, "--height", "12", "--width",
+      "12",         "--max-steps", "200", "--collision",      "bump",   "--envs",   "4",  "--steps",
+      "1000000000", "--save",      ckpt,  "--progress-every", "0.2"};
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
+const svc::checkpoint::v1::TrainingRun& run_of(const svc::nn::CheckpointReader& r) {
+  REQUIRE(r.message().has_run());
+  return r.message().run();
+}
+
+}  // namespace
+
+TEST_CASE("train --resume continues a run: steps, updates, episodes and the CSV go on") {
+  test::LocalServer server;
+  const std::string ckpt = temp_path("resume.ckpt"), csv = temp_path("resume.csv");
+  RunOptions o = server.options("a2c");
+  o.envs = 4;
+  o.seed = 3;
+  o.steps = 2000;
+  o.save = ckpt;
+  o.log = csv;
+  o.report_every_s = 0.01;
+  std::ostringstream out;
+  const Progress first = run_train(o, out);
+  // 500 vector steps: 100 a2c updates of 5 steps; every copy finished two 200-step episodes.
+  REQUIRE(first.steps == 2000);
+  REQUIRE(first.updates == 100);
+  REQUIRE(first.episodes == 8);
+  // A row the run could have written after its last checkpoint, before it was killed.
+  std::ofstream(csv, std::ios::app) << "99.000,2400,1.0,120,1.00,9,0,0,0,0,0\n";
+
+  RunOptions r = server.options("a2c");
+  r.envs = 4;
+  r.seed = 3;
+  r.resume = ckpt;
+  r.steps = 4000;
+  r.log = csv;
+  r.report_every_s = 0.01;
+  std::ostringstream rout;
+  const Progress second = run_train(r, rout);
+  CHECK_THAT(rout.str(), Catch::Contains("resuming " + ckpt +
+                                         " at step 2000 (episodes 8, "
+                                         "updates 100)"));
+  REQUIRE(second.steps == 4000);
+  REQUIRE(second.updates == 200);  // counted on from the checkpoint, not from zero
+  // The resumed run starts new episodes (the server lost the old ones): two more rounds.
+  REQUIRE(second.episodes == 16);
+  REQUIRE(second.seconds >= first.seconds);
+
+  const auto rows = read_log(csv);
+  require_continuous(rows);
+  REQUIRE(rows.front().steps <= 2000);
+  REQUIRE(rows.back().steps == 4000);
+  REQUIRE(rows.back().episodes == 16);
+  const svc::nn::CheckpointReader saved(ckpt);
+  REQUIRE(run_of(saved).steps() == 4000);
+  REQUIRE(run_of(saved).target_steps() == 4000);
+  REQUIRE(run_of(saved).episodes() == 16);
+  fs::remove(ckpt);
+  fs::remove(csv);
+}
+
+TEST_CASE("train --resume refuses what it cannot continue, clearly") {
+  test::LocalServer server;
+  const std::string ckpt = temp_path("no_run.ckpt");
+  {
+    svc::nn::CheckpointWriter w;  // a checkpoint no training run wrote
+    w.set("algorithm", "a2c");
+    w.save(ckpt);
+  }
+  RunOptions r = server.options("a2c");
+  r.resume = ckpt;
+  std::ostringstream out;
+  REQUIRE_THROWS_WITH(run_train(r, out), Catch::Contains("not written by a training run"));
+  r.load = ckpt;
+  REQUIRE_THROWS_WITH(run_train(r, out), Catch::Contains("exclude each other"));
+  r.load.clear();
+  r.resume = temp_path("missing.ckpt");
+  REQUIRE_THROWS_AS(run_train(r, out), svc::nn::CheckpointError);
+  fs::remove(ckpt);
+}
+
+TEST_CASE("train --save-every leaves a whole checkpoint at every moment, even after SIGKILL") {
+  test::LocalServer server;
+  const std::string ckpt = temp_path("every.ckpt"), csv = temp_path("every.csv");
+  test::AgentProcess agent(
+      train_args(server.process.endpoint(), ckpt, {"--save-every", "0.3", "--log", csv}));
+  REQUIRE(eventually([&] { return fs::exists(ckpt); }, 60s));
+  // Read while it keeps replacing the file: never a partial checkpoint.
+  for (int i = 0; i < 25; ++i) {
+    INFO(agent.output());
+    REQUIRE_NOTHROW(svc::nn::CheckpointReader(ckpt));
+    std::this_thread::sleep_for(100ms);
+  }
+  agent.signal(SIGKILL);
+  REQUIRE(agent.wait(10s) == -SIGKILL);
+  std::uint64_t at = 0;
+  {
+    const svc::nn::CheckpointReader r(ckpt);
+    at = run_of(r).steps();
+    REQUIRE(at > 0);
+  }
+  // The killed run goes on from there; the CSV rows it wrote after that step are replaced.
+  RunOptions o = server.options("a2c");
+  o.envs = 4;
+  o.resume = ckpt;
+  o.steps = at + 400;
+  o.log = csv;
+  o.report_every_s = 0.01;
+  std::ostringstream out;
+  REQUIRE(run_train(o, out).steps == at + 400);
+  const auto rows = read_log(csv);
+  require_continuous(rows);
+  REQUIRE(rows.back().steps == at + 400);
+  fs::remove(ckpt);
+  fs::remove(csv);
+}
+
+TEST_CASE("A server killed and restarted under svc-agent train: training goes on") {
+  auto server = std::make_unique<ServerProcess>(SVC_SERVER_BINARY,
+                                                std::vector<std::string>{"--log-level", "warn"});
+  const int port = server->port();
+  const std::string ckpt = temp_path("restart.ckpt");
+  test::AgentProcess agent(
+      train_args(server->endpoint(), ckpt, {"--deadline", "0.5", "--server-wait", "60"}));
+  REQUIRE(eventually([&] { return agent.output().find("[a2c] steps") != std::string::npos; }, 60s));
+  server->kill();
+  std::this_thread::sleep_for(1s);
+  server = std::make_unique<ServerProcess>(SVC_SERVER_BINARY,
+                                           std::vector<std::string>{"--log-level", "warn"}, port);
+  // Back, and learning again: a progress line after the reconnection counts the dropped ones.
+  INFO(agent.output());
+  REQUIRE(eventually(
+      [&] {
+        const std::string o = agent.output();
+        const auto back = o.find("server back after");
+        return back != std::string::npos &&
+               o.find("dropped 4 (1 reconnects)", back) != std::string::npos;
+      },
+      60s));
+  CHECK_THAT(agent.output(),
+             Catch::Contains("lost the server") && Catch::Contains("4 episodes in flight dropped"));
+  agent.signal(SIGINT);
+  REQUIRE(agent.wait(30s) == 130);
+  const svc::nn::CheckpointReader r(ckpt);
+  CHECK(run_of(r).dropped_episodes() == 4);
+  CHECK(run_of(r).reconnects() == 1);
+  CHECK(run_of(r).steps() > 0);
+  fs::remove(ckpt);
+}
+
+TEST_CASE("A server that never comes back: svc-agent saves and exits 3 within the bound") {
+  test::LocalServer server;
+  const std::string ckpt = temp_path("lost.ckpt");
+  test::AgentProcess agent(
+      train_args(server.process.endpoint(), ckpt, {"--deadline", "0.5", "--server-wait", "2"}));
+  REQUIRE(eventually([&] { return agent.output().find("[a2c] steps") != std::string::npos; }, 60s));
+  server.process.kill();
+  const auto start = std::chrono::steady_clock::now();
+  const auto code = agent.wait(60s);
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO(agent.output());
+  REQUIRE(code == 3);
+  // The step's deadline, closing the old handle, the wait and one last attempt (+ slack).
+  CHECK(took < 0.5 * 3 + 2 + 4);
+  CHECK_THAT(agent.output(),
+             Catch::Contains(server.process.endpoint() + " did not come back within 2 s") &&
+                 Catch::Contains(": saved " + ckpt));
+  const svc::nn::CheckpointReader r(ckpt);
+  CHECK(run_of(r).steps() > 0);
+  fs::remove(ckpt);
+}
