@@ -159,7 +159,7 @@ Progress run_train(const RunOptions& options, std::ostream& out,
   Progress p;
   try {
     p = train(*agent, env, t, state);
-  } catch (const std::exception& e) {
+  } catch (...) {
     // Whatever went wrong, what was learned up to the last step is kept.
     if (!o.save.empty()) {
       try {

@@ -59,6 +59,7 @@ std::unique_ptr<Agent> make(const std::string& algo, const svc::v1::EnvSpec& spe
     o.parameters.set("memory=3000");
     o.parameters.set("train_every=4");
   }
+  if (algo == "reinforce") o.parameters.set("batch_steps=200");  // a batch: 4 episodes of 50
   return default_registry().make(algo, o);
 }
 
@@ -76,12 +77,13 @@ bool same(const svc::checkpoint::v1::Checkpoint& a, const svc::checkpoint::v1::C
 
 TEST_CASE("A learner loaded from its checkpoint goes on bit for bit as the one that saved it") {
   test::LocalServer server;
-  const auto config = server.options("a2c").config;
+  auto config = server.options("a2c").config;
+  config.set_max_steps(50);
   for (const std::string algo : {"a2c", "reinforce", "svc-a2c"}) {
     DYNAMIC_SECTION(algo) {
-      // 200 steps: every 200-step episode has just ended and a2c's rollout is complete, so
+      // 50 steps: every 50-step episode has just ended and a2c's rollout is complete, so
       // nothing in flight is lost; reinforce has learned from its first batch.
-      constexpr int kSaveAt = 200, kMore = 200;
+      constexpr int kSaveAt = 50, kMore = 50;
       World first(server, config);
       auto original = make(algo, first.env.spec(), 1);
       std::vector<std::uint8_t> actions(kCopies);

@@ -56,6 +56,18 @@ struct Logged {
   }
 };
 
+// A server and a resilient environment of kCopies on it, reset, its log kept.
+struct Running {
+  std::unique_ptr<ServerProcess> server = start_server();
+  Logged log;
+  ResilientVectorEnv env;
+  std::vector<std::uint8_t> actions = std::vector<std::uint8_t>(kCopies, 1);
+  explicit Running(std::chrono::milliseconds wait)
+      : env({server->endpoint()}, quick(), small_world(), kCopies, 7, log.recovery(wait)) {
+    env.reset(7);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("While the server is up it steps exactly like a RemoteVectorEnv") {
@@ -79,13 +91,12 @@ TEST_CASE("While the server is up it steps exactly like a RemoteVectorEnv") {
 }
 
 TEST_CASE("A server killed and restarted costs the episodes in flight, counted, and no more") {
-  auto server = start_server();
+  Running r(30s);
+  auto& server = r.server;
+  auto& log = r.log;
+  auto& env = r.env;
+  auto& actions = r.actions;
   const int port = server->port();
-  Logged log;
-  ResilientVectorEnv env({server->endpoint()}, quick(), small_world(), kCopies, 7,
-                         log.recovery(30s));
-  env.reset(7);
-  std::vector<std::uint8_t> actions(kCopies, 2);
   std::vector<std::uint8_t> seen;
   for (int t = 0; t < 10; ++t) seen = env.step(actions).observations;
 
@@ -121,12 +132,11 @@ TEST_CASE("A server killed and restarted costs the episodes in flight, counted, 
 }
 
 TEST_CASE("A server that never comes back is a ServerLostError within the bound") {
-  auto server = start_server();
-  Logged log;
-  ResilientVectorEnv env({server->endpoint()}, quick(), small_world(), kCopies, 7,
-                         log.recovery(1500ms));
-  env.reset(7);
-  std::vector<std::uint8_t> actions(kCopies, 1);
+  Running r(1500ms);
+  auto& server = r.server;
+  auto& log = r.log;
+  auto& env = r.env;
+  auto& actions = r.actions;
   env.step(actions);
   server->kill();
   const auto start = std::chrono::steady_clock::now();
@@ -150,27 +160,17 @@ TEST_CASE("A server that never comes back is a ServerLostError within the bound"
 }
 
 TEST_CASE("Waiting switched off: a lost server is an error after one deadline") {
-  auto server = start_server();
-  Logged log;
-  ResilientVectorEnv env({server->endpoint()}, quick(), small_world(), kCopies, 7,
-                         log.recovery(0ms));
-  env.reset(7);
-  std::vector<std::uint8_t> actions(kCopies, 1);
-  server->kill();
-  REQUIRE_THROWS_WITH(env.step(actions), Catch::Contains("not waiting"));
+  Running r(0ms);
+  r.server->kill();
+  REQUIRE_THROWS_WITH(r.env.step(r.actions), Catch::Contains("not waiting"));
 }
 
 TEST_CASE("The caller's mistakes are errors, not a lost server") {
-  auto server = start_server();
-  Logged log;
-  ResilientVectorEnv env({server->endpoint()}, quick(), small_world(), kCopies, 7,
-                         log.recovery(30s));
-  env.reset(7);
+  Running r(30s);
   std::vector<std::uint8_t> too_few(kCopies - 1, 0), bad(kCopies, 9);
-  REQUIRE_THROWS_AS(env.step(too_few), std::invalid_argument);
-  REQUIRE_THROWS_AS(env.step(bad), svc::ServerError);
-  REQUIRE(env.reconnects() == 0);
-  REQUIRE(log.lines.empty());
-  std::vector<std::uint8_t> fine(kCopies, 0);
-  REQUIRE_NOTHROW(env.step(fine));
+  REQUIRE_THROWS_AS(r.env.step(too_few), std::invalid_argument);
+  REQUIRE_THROWS_AS(r.env.step(bad), svc::ServerError);
+  REQUIRE(r.env.reconnects() == 0);
+  REQUIRE(r.log.lines.empty());
+  REQUIRE_NOTHROW(r.env.step(r.actions));
 }

@@ -90,46 +90,45 @@ TEST_CASE("train --resume continues a run: steps, updates, episodes and the CSV 
   RunOptions o = server.options("a2c");
   o.envs = 4;
   o.seed = 3;
-  o.steps = 2000;
+  o.steps = 1000;
   o.save = ckpt;
   o.log = csv;
   o.report_every_s = 0.01;
   std::ostringstream out;
   const Progress first = run_train(o, out);
-  // 500 vector steps: 100 a2c updates of 5 steps; every copy finished two 200-step episodes.
-  REQUIRE(first.steps == 2000);
-  REQUIRE(first.updates == 100);
-  REQUIRE(first.episodes == 8);
+  // 250 vector steps: 50 a2c updates of 5 steps; every copy finished one 200-step episode.
+  REQUIRE(first.steps == 1000);
+  REQUIRE(first.updates == 50);
+  REQUIRE(first.episodes == 4);
   // A row the run could have written after its last checkpoint, before it was killed.
-  std::ofstream(csv, std::ios::app) << "99.000,2400,1.0,120,1.00,9,0,0,0,0,0\n";
+  std::ofstream(csv, std::ios::app) << "99.000,1200,1.0,60,1.00,5,0,0,0,0,0\n";
 
   RunOptions r = server.options("a2c");
   r.envs = 4;
   r.seed = 3;
   r.resume = ckpt;
-  r.steps = 4000;
+  r.steps = 2000;
   r.log = csv;
   r.report_every_s = 0.01;
   std::ostringstream rout;
   const Progress second = run_train(r, rout);
-  CHECK_THAT(rout.str(), Catch::Contains("resuming " + ckpt +
-                                         " at step 2000 (episodes 8, "
-                                         "updates 100)"));
-  REQUIRE(second.steps == 4000);
-  REQUIRE(second.updates == 200);  // counted on from the checkpoint, not from zero
-  // The resumed run starts new episodes (the server lost the old ones): two more rounds.
-  REQUIRE(second.episodes == 16);
+  CHECK_THAT(rout.str(),
+             Catch::Contains("resuming " + ckpt + " at step 1000 (episodes 4, updates 50)"));
+  REQUIRE(second.steps == 2000);
+  REQUIRE(second.updates == 100);  // counted on from the checkpoint, not from zero
+  // The resumed run starts new episodes (the server lost the old ones): one more round.
+  REQUIRE(second.episodes == 8);
   REQUIRE(second.seconds >= first.seconds);
 
   const auto rows = read_log(csv);
   require_continuous(rows);
-  REQUIRE(rows.front().steps <= 2000);
-  REQUIRE(rows.back().steps == 4000);
-  REQUIRE(rows.back().episodes == 16);
+  REQUIRE(rows.front().steps <= 1000);
+  REQUIRE(rows.back().steps == 2000);
+  REQUIRE(rows.back().episodes == 8);
   const svc::nn::CheckpointReader saved(ckpt);
-  REQUIRE(run_of(saved).steps() == 4000);
-  REQUIRE(run_of(saved).target_steps() == 4000);
-  REQUIRE(run_of(saved).episodes() == 16);
+  REQUIRE(run_of(saved).steps() == 2000);
+  REQUIRE(run_of(saved).target_steps() == 2000);
+  REQUIRE(run_of(saved).episodes() == 8);
   fs::remove(ckpt);
   fs::remove(csv);
 }

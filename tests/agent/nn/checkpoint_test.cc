@@ -47,12 +47,16 @@ void require_error(const std::string& path, const std::string& fragment) {
   }
 }
 
+// What most cases start from: a temporary folder and a small network.
+struct Fixture {
+  TempDir dir;
+  Rng rng{3};
+  Sequential net = make_mlp(10, {8}, 3, rng);
+};
+
 }  // namespace
 
-TEST_CASE("Checkpoint round trip keeps weights and metadata") {
-  TempDir dir;
-  Rng rng(3);
-  Sequential net = make_mlp(10, {8}, 3, rng);
+TEST_CASE_METHOD(Fixture, "Checkpoint round trip keeps weights and metadata") {
   CheckpointWriter w;
   w.set("algorithm", "a2c");
   w.set("config", "gamma=0.99");
@@ -70,10 +74,7 @@ TEST_CASE("Checkpoint round trip keeps weights and metadata") {
   for (std::size_t i = 0; i < a.size(); ++i) REQUIRE(*a[i].value == *b[i].value);
 }
 
-TEST_CASE("Every bad checkpoint file is a clear CheckpointError") {
-  TempDir dir;
-  Rng rng(3);
-  Sequential net = make_mlp(10, {8}, 3, rng);
+TEST_CASE_METHOD(Fixture, "Every bad checkpoint file is a clear CheckpointError") {
   CheckpointWriter w;
   w.set("algorithm", "a2c");
   w.add("policy", net);
@@ -236,10 +237,8 @@ TEST_CASE("Random generators and dropout masks continue where they were saved") 
   REQUIRE(copy.forward(x, Mode::kTrain) == net.forward(x, Mode::kTrain));
 }
 
-TEST_CASE("A restore is all or nothing: one part that does not fit changes no part") {
-  TempDir dir;
-  Rng rng(3);
-  Sequential net = make_mlp(10, {8}, 3, rng);
+TEST_CASE_METHOD(Fixture,
+                 "A restore is all or nothing: one part that does not fit changes no part") {
   Adam adam;
   Problem p;
   p.compute_grad();
@@ -280,10 +279,7 @@ TEST_CASE("A restore is all or nothing: one part that does not fit changes no pa
   REQUIRE(updates == 0);
 }
 
-TEST_CASE("A state with NaN is not saved, and the good file stays") {
-  TempDir dir;
-  Rng rng(3);
-  Sequential net = make_mlp(10, {8}, 3, rng);
+TEST_CASE_METHOD(Fixture, "A state with NaN is not saved, and the good file stays") {
   CheckpointWriter good;
   good.add("policy", net);
   good.save(dir.file("k.ckpt"));
@@ -294,10 +290,7 @@ TEST_CASE("A state with NaN is not saved, and the good file stays") {
   REQUIRE(read_all(dir.file("k.ckpt")) == before);
 }
 
-TEST_CASE("Saving replaces the file atomically and leaves no temporary file") {
-  TempDir dir;
-  Rng rng(3);
-  Sequential net = make_mlp(10, {8}, 3, rng);
+TEST_CASE_METHOD(Fixture, "Saving replaces the file atomically and leaves no temporary file") {
   CheckpointWriter w;
   w.add("policy", net);
   w.save(dir.file("a.ckpt"));
@@ -308,10 +301,7 @@ TEST_CASE("Saving replaces the file atomically and leaves no temporary file") {
   REQUIRE_NOTHROW(CheckpointReader(dir.file("a.ckpt")));
 }
 
-TEST_CASE("The file is the documented protobuf message behind a 24-byte header") {
-  TempDir dir;
-  Rng rng(3);
-  Sequential net = make_mlp(10, {8}, 3, rng);
+TEST_CASE_METHOD(Fixture, "The file is the documented protobuf message behind a 24-byte header") {
   CheckpointWriter w;
   w.set("algorithm", "a2c");
   w.add("policy", net);
