@@ -69,7 +69,9 @@ int main(int argc, char** argv) {
     for (std::uint64_t t = 0; t < c.fill_steps; ++t) {
       const svc::agent::Observations obs{current, kCopies, env.observation_size()};
       agent->act(obs, actions);
-      const svc::Batch& b = env.step(actions);
+      env.send_step(actions);
+      agent->learn();  // as the trainer does, while the server steps
+      const svc::Batch& b = env.receive_step();
       svc::agent::where_actions_led(b, env.observation_size(), next);
       agent->observe(
           svc::agent::Transition{obs, actions, b.rewards, b.terminated, b.truncated,

@@ -35,11 +35,14 @@ struct World {
         env(client, config, kCopies, kSeed, svc::v1::AUTORESET_MODE_SAME_STEP),
         current(env.reset(kSeed).observations) {}
 
-  // One step as the trainer takes it; `agent` null replays `actions` without an agent.
+  // One step as the trainer takes it (learning while the server steps); `agent` null
+  // replays `actions` without an agent.
   void step(Agent* agent, std::vector<std::uint8_t>& actions) {
     const Observations obs{current, kCopies, env.observation_size()};
     if (agent) agent->act(obs, actions);
-    const svc::Batch& b = env.step(actions);
+    env.send_step(actions);
+    if (agent) agent->learn();
+    const svc::Batch& b = env.receive_step();
     where_actions_led(b, env.observation_size(), next);
     if (agent)
       agent->observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
@@ -59,7 +62,9 @@ std::unique_ptr<Agent> make(const std::string& algo, const svc::v1::EnvSpec& spe
     o.parameters.set("memory=3000");
     o.parameters.set("train_every=4");
   }
-  if (algo == "reinforce") o.parameters.set("batch_steps=200");  // a batch: 4 episodes of 50
+  // Mini-batches of 64 out of the 200 samples of four 50-step episodes: the pool is not empty
+  // when the checkpoint is taken.
+  if (algo == "reinforce") o.parameters.set("batch_steps=64");
   return default_registry().make(algo, o);
 }
 
@@ -82,7 +87,7 @@ TEST_CASE("A learner loaded from its checkpoint goes on bit for bit as the one t
   for (const std::string algo : {"a2c", "reinforce", "svc-a2c"}) {
     DYNAMIC_SECTION(algo) {
       // 50 steps: every 50-step episode has just ended and a2c's rollout is complete, so
-      // nothing in flight is lost; reinforce has learned from its first batch.
+      // nothing in flight is lost; reinforce has learned its first mini-batches and keeps the rest.
       constexpr int kSaveAt = 50, kMore = 50;
       World first(server, config);
       auto original = make(algo, first.env.spec(), 1);
@@ -93,6 +98,7 @@ TEST_CASE("A learner loaded from its checkpoint goes on bit for bit as the one t
         taken.push_back(actions);
       }
       const std::string path = temp_path(algo + ".ckpt");
+      original->learn();  // what the last step completed, as the trainer does before a save
       {
         svc::nn::CheckpointWriter w;
         original->save(w);
@@ -100,6 +106,8 @@ TEST_CASE("A learner loaded from its checkpoint goes on bit for bit as the one t
       }
       const std::uint64_t updates_at_save = original->updates();
       REQUIRE(updates_at_save > 0);
+      if (algo == "reinforce")  // samples still waiting for a mini-batch travel too
+        REQUIRE(state_of(*original).sample_pools().at("pool").returns_size() > 0);
 
       // Another seed: every weight, generator and counter must come from the file.
       World second(server, config);
