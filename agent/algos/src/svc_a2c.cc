@@ -203,7 +203,7 @@ void SvcA2c::save(nn::CheckpointWriter& w) {
   w.add("critic_optimizer", critic_optimizer_);
   w.add("rng", rng_);
   w.set_counter("updates", updates_);
-  w.set_counter("vector_steps", vector_steps_);
+  w.set_number("training_credit", training_credit_);
   memory_.save((*w.message().mutable_replay_memories())["memory"]);
 }
 
@@ -230,7 +230,7 @@ void SvcA2c::load(const nn::CheckpointReader& r) {
       .optimizer("critic_optimizer", critic_optimizer_, critic_.parameters())
       .rng("rng", rng_)
       .counter("updates", updates_)
-      .counter("vector_steps", vector_steps_)
+      .number("training_credit", training_credit_)
       .then([this, &saved = memory->second] { memory_.load(saved); })
       .apply();
 }

@@ -6,6 +6,7 @@
 
 #include <bit>
 #include <climits>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -113,6 +114,12 @@ void CheckpointWriter::add(const std::string& name, const Rng& rng) {
 
 void CheckpointWriter::set_counter(const std::string& name, std::uint64_t value) {
   (*message_->mutable_counters())[name] = value;
+}
+
+void CheckpointWriter::set_number(const std::string& name, double value) {
+  if (!std::isfinite(value))
+    throw CheckpointError("number '" + name + "' is NaN or infinite: not saved");
+  (*message_->mutable_numbers())[name] = value;
 }
 
 void CheckpointWriter::save(const std::string& path) const {
@@ -331,6 +338,15 @@ Restore& Restore::counter(const std::string& name, std::uint64_t& value) {
   const auto& all = reader_.message().counters();
   auto it = all.find(name);
   if (it == all.end()) throw error("checkpoint has no counter '" + name + "'");
+  commits_.push_back([&value, v = it->second] { value = v; });
+  return *this;
+}
+
+Restore& Restore::number(const std::string& name, double& value) {
+  const auto& all = reader_.message().numbers();
+  auto it = all.find(name);
+  if (it == all.end()) throw error("checkpoint has no number '" + name + "'");
+  if (!std::isfinite(it->second)) throw error("number '" + name + "' is NaN or infinite");
   commits_.push_back([&value, v = it->second] { value = v; });
   return *this;
 }

@@ -57,10 +57,10 @@ std::unique_ptr<Agent> make(const std::string& algo, const svc::v1::EnvSpec& spe
   o.spec = spec;
   o.num_copies = kCopies;
   o.seed = seed;
-  if (algo == "svc-a2c") {  // learning from the 17th step on, a batch every 4th step
+  if (algo == "svc-a2c") {  // learning from the 17th step on, a batch of 32 every 8th step
     o.parameters.set("warmup=64");
     o.parameters.set("memory=3000");
-    o.parameters.set("train_every=4");
+    o.parameters.set("batch=32");
   }
   // Mini-batches of 64 out of the 200 samples of four 50-step episodes: the pool is not empty
   // when the checkpoint is taken.

@@ -45,6 +45,7 @@ class CheckpointWriter {
   void add(const std::string& name, const Optimizer& optimizer);
   void add(const std::string& name, const Rng& rng);
   void set_counter(const std::string& name, std::uint64_t value);
+  void set_number(const std::string& name, double value);
   // The message itself, for the parts this library does not know.
   checkpoint::v1::Checkpoint& message() { return *message_; }
 
@@ -89,6 +90,7 @@ class Restore {
                      const std::vector<Parameter>& params);
   Restore& rng(const std::string& name, Rng& rng);
   Restore& counter(const std::string& name, std::uint64_t& value);
+  Restore& number(const std::string& name, double& value);
   // A part checked by the caller: `commit` runs in apply(), after every check passed.
   Restore& then(std::function<void()> commit);
   void apply();
