@@ -18,6 +18,7 @@ set(SVC_NN_SOURCES
   src/mse.cc
   src/policy_gradient.cc
   src/optimizer.cc
+  src/ppo_loss.cc
   src/adam.cc
   src/rmsprop.cc
   src/gradient.cc

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "svc/nn/softmax.h"
+
 namespace svc::nn {
 
 PolicyGradientResult policy_gradient(const Matrix& logits, std::span<const std::uint8_t> actions,
@@ -11,11 +13,8 @@ PolicyGradientResult policy_gradient(const Matrix& logits, std::span<const std::
   if (static_cast<Eigen::Index>(actions.size()) != n ||
       static_cast<Eigen::Index>(advantages.size()) != n)
     throw std::invalid_argument("policy_gradient: one action and one advantage per column");
-  // log-softmax: z - max - log(sum(exp(z - max)))
-  Matrix shifted = logits.rowwise() - logits.colwise().maxCoeff();
-  const auto log_sum = shifted.array().exp().colwise().sum().log().eval();
-  Matrix log_p = shifted.rowwise() - log_sum.matrix();
-  Matrix p = log_p.array().exp().matrix();
+  const Matrix log_p = log_softmax_columns(logits);
+  const Matrix p = log_p.array().exp().matrix();
 
   PolicyGradientResult r;
   r.grad.resize(logits.rows(), n);

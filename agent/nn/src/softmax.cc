@@ -10,6 +10,13 @@ Matrix softmax_columns(const Matrix& logits) {
   return e;
 }
 
+Matrix log_softmax_columns(const Matrix& logits) {
+  Matrix shifted = logits.rowwise() - logits.colwise().maxCoeff();
+  const auto log_sum = shifted.array().exp().colwise().sum().log().eval();
+  shifted.rowwise() -= log_sum.matrix();
+  return shifted;
+}
+
 Matrix Softmax::forward(const Matrix& x, Mode) {
   output_ = softmax_columns(x);
   return output_;

@@ -3,6 +3,7 @@
 #include "svc/nn/sparse.h"
 
 #include <catch2/catch.hpp>
+#include <vector>
 
 #include "gradient_check.h"
 #include "svc/nn/dense.h"
@@ -46,6 +47,29 @@ TEST_CASE("A sparse batch holds its columns") {
   REQUIRE(both.cols() == 6);
   REQUIRE(both.to_dense().rightCols(3) == d);
   REQUIRE_THROWS_AS(both.append(SparseBatch(8)), std::invalid_argument);
+}
+
+TEST_CASE("Gathering columns gives a minibatch of those columns, in the order asked") {
+  const SparseBatch x = example();
+  const Matrix d = x.to_dense();
+  const std::vector<int> columns = {2, 0, 1, 0};
+  const SparseBatch g = x.gather(columns);
+  REQUIRE(g.rows() == 7);
+  REQUIRE(g.cols() == 4);
+  REQUIRE(g.nonzeros() == 0 + 3 + 2 + 3);
+  for (int j = 0; j < 4; ++j) {
+    CAPTURE(j);
+    REQUIRE(g.to_dense().col(j) == d.col(columns[static_cast<std::size_t>(j)]));
+  }
+  // A gathered batch is a batch like any other: it can grow and be gathered again.
+  SparseBatch more = g.gather(std::vector<int>{1});
+  more.append(x.gather(std::vector<int>{1}));
+  REQUIRE(more.cols() == 2);
+  REQUIRE(more.to_dense().col(0) == d.col(0));
+  REQUIRE(more.to_dense().col(1) == d.col(1));
+  REQUIRE(x.gather(std::vector<int>{}).cols() == 0);
+  REQUIRE_THROWS_AS(x.gather(std::vector<int>{3}), std::out_of_range);
+  REQUIRE_THROWS_AS(x.gather(std::vector<int>{-1}), std::out_of_range);
 }
 
 TEST_CASE("Dense on a sparse batch: the same output and weight gradients as on its dense form") {

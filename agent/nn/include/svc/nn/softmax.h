@@ -17,5 +17,8 @@ class Softmax : public Layer {
 
 // The column-wise softmax on its own, for heads that keep logits (numerically stable).
 Matrix softmax_columns(const Matrix& logits);
+// log softmax_columns(logits), computed as z - max - log(sum(exp(z - max))) so that it stays
+// finite where a probability underflows to 0 (the policy-gradient losses take its logs).
+Matrix log_softmax_columns(const Matrix& logits);
 
 }  // namespace svc::nn

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "svc/nn/scalar.h"
@@ -25,6 +26,9 @@ class SparseBatch {
   void end_column() { offsets_.push_back(static_cast<int>(indices_.size())); }
   // Appends the columns of `other` (same rows).
   void append(const SparseBatch& other);
+  // A batch of the columns `columns` of this one, in that order (repeats allowed): a
+  // minibatch of a rollout. Throws std::out_of_range for a column outside [0, cols()).
+  SparseBatch gather(std::span<const int> columns) const;
 
   int rows() const { return rows_; }
   int cols() const { return static_cast<int>(offsets_.size()) - 1; }
