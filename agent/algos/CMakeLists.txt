@@ -11,6 +11,7 @@ add_library(svc_agents STATIC
   src/svc_a2c_networks.cc
   src/svc_a2c.cc
   src/a2c.cc
+  src/ppo.cc
   src/reinforce.cc
   src/returns.cc
   src/resilient_vector_env.cc

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   }
   svc::testing::ServerProcess process(server, {"--log-level", "warn"});
   std::map<std::string, double> json;
-  for (const std::string algo : {"random", "a2c", "reinforce", "svc-a2c"}) {
+  for (const std::string algo : {"random", "a2c", "ppo", "reinforce", "svc-a2c"}) {
     for (int envs : {1, 16, 64}) {
       svc::agent::RunOptions o;
       o.algo = algo;

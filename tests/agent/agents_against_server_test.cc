@@ -194,7 +194,7 @@ TEST_CASE("A learner walled in on all four sides stops instead of bumping") {
       "#d.....#\n"
       "#......#\n"
       "########\n";
-  for (const std::string algo : {"a2c", "reinforce", "svc-a2c"}) {
+  for (const std::string algo : {"a2c", "ppo", "reinforce", "svc-a2c"}) {
     DYNAMIC_SECTION(algo) {
       RunOptions e = server.options(algo);
       e.config.set_map_data(map);

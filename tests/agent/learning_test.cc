@@ -72,6 +72,10 @@ TEST_CASE("a2c cleans clearly more than the random walk", "[learning]") {
   check_learns("a2c", 400000, 16);
 }
 
+TEST_CASE("ppo cleans clearly more than the random walk", "[learning]") {
+  check_learns("ppo", 200000, 16);
+}
+
 TEST_CASE("reinforce cleans clearly more than the random walk", "[learning]") {
   check_learns("reinforce", 400000, 16);
 }

@@ -65,6 +65,9 @@ std::unique_ptr<Agent> make(const std::string& algo, const svc::v1::EnvSpec& spe
   // Mini-batches of 64 out of the 200 samples of four 50-step episodes: the pool is not empty
   // when the checkpoint is taken.
   if (algo == "reinforce") o.parameters.set("batch_steps=64");
+  // Rollouts of 25 steps: two updates by the save (the second one from the learn() before
+  // it), and none of a rollout in flight.
+  if (algo == "ppo") o.parameters.set("n_steps=25");
   return default_registry().make(algo, o);
 }
 
@@ -84,7 +87,7 @@ TEST_CASE("A learner loaded from its checkpoint goes on bit for bit as the one t
   test::LocalServer server;
   auto config = server.options("a2c").config;
   config.set_max_steps(50);
-  for (const std::string algo : {"a2c", "reinforce", "svc-a2c"}) {
+  for (const std::string algo : {"a2c", "ppo", "reinforce", "svc-a2c"}) {
     DYNAMIC_SECTION(algo) {
       // 50 steps: every 50-step episode has just ended and a2c's rollout is complete, so
       // nothing in flight is lost; reinforce has learned its first mini-batches and keeps the rest.
@@ -135,7 +138,7 @@ TEST_CASE("A corrupt, truncated or mismatched checkpoint is refused and changes 
   test::LocalServer server;
   const auto config = server.options("a2c").config;
   World world(server, config);
-  for (const std::string algo : {"a2c", "reinforce", "svc-a2c"}) {
+  for (const std::string algo : {"a2c", "ppo", "reinforce", "svc-a2c"}) {
     DYNAMIC_SECTION(algo) {
       const std::string path = temp_path(algo + "_bad.ckpt");
       {

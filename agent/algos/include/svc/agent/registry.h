@@ -43,7 +43,7 @@ class Registry {
   std::map<std::string, Entry> entries_;
 };
 
-// random, reinforce, svc-a2c, a2c (and greedy when the planner is built).
+// random, reinforce, svc-a2c, a2c, ppo (and greedy when the planner is built).
 void register_builtin_agents(Registry& registry);
 
 }  // namespace svc::agent

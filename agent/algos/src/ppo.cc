@@ -1,0 +1,248 @@
+#include "svc/agent/ppo.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "spec_sizes.h"
+#include "svc/agent/categorical.h"
+#include "svc/agent/returns.h"
+#include "svc/nn/checkpoint.h"
+#include "svc/nn/gradient.h"
+#include "svc/nn/ppo_loss.h"
+#include "svc/nn/softmax.h"
+
+namespace svc::agent {
+namespace {
+
+FeatureSpec sparse_features(AgentOptions& o) {
+  FeatureSpec f = feature_spec(o.spec, o.parameters, 1);
+  if (f.encoding == Encoding::kGray)
+    throw std::invalid_argument("ppo: takes the one-hot or memory input only (onehot=1)");
+  return f;
+}
+
+// (a - mean) / (sd + 1e-8) over the minibatch, sd with n - 1 as torch's std() (CleanRL, SB3).
+void normalize(std::vector<nn::Scalar>& a) {
+  if (a.size() < 2) return;
+  const double n = static_cast<double>(a.size());
+  const double mean = std::accumulate(a.begin(), a.end(), 0.0) / n;
+  double ss = 0;
+  for (const auto x : a) ss += (x - mean) * (x - mean);
+  const double sd = std::sqrt(ss / (n - 1));
+  for (auto& x : a) x = static_cast<nn::Scalar>((x - mean) / (sd + 1e-8));
+}
+
+}  // namespace
+
+Ppo::Ppo(AgentOptions& o)
+    : n_steps_(o.parameters.integer("n_steps", 128)),
+      epochs_(o.parameters.integer("epochs", 4)),
+      minibatches_(o.parameters.integer("minibatches", 4)),
+      gamma_(o.parameters.number("gamma", 0.99)),
+      gae_lambda_(o.parameters.number("gae_lambda", 0.95)),
+      clip_(o.parameters.number("clip", 0.2)),
+      vf_clip_(o.parameters.number("vf_clip", 0.0)),
+      vf_coef_(o.parameters.number("vf_coef", 0.5)),
+      ent_coef_(o.parameters.number("ent_coef", 0.01)),
+      max_grad_norm_(o.parameters.number("max_grad_norm", 0.5)),
+      reward_scale_(o.parameters.number("reward_scale", 0.1)),
+      target_kl_(o.parameters.number("target_kl", 0.0)),
+      lr_(o.parameters.number("lr", 2.5e-4)),
+      lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
+      normalize_advantage_(o.parameters.integer("normalize_advantage", 1) != 0),
+      optimizer_({.learning_rate = lr_, .epsilon = o.parameters.number("adam_eps", 1e-5)}),
+      rng_(o.seed),
+      features_(sparse_features(o)) {
+  if (n_steps_ < 1) throw std::invalid_argument("ppo: n_steps must be at least 1");
+  if (epochs_ < 1) throw std::invalid_argument("ppo: epochs must be at least 1");
+  if (minibatches_ < 1) throw std::invalid_argument("ppo: minibatches must be at least 1");
+  if (!(clip_ > 0)) throw std::invalid_argument("ppo: clip must be positive");
+  if (gae_lambda_ < 0 || gae_lambda_ > 1)
+    throw std::invalid_argument("ppo: gae_lambda must be between 0 and 1");
+  if (minibatches_ > n_steps_ * o.num_copies)
+    throw std::invalid_argument("ppo: more minibatches than samples in a rollout");
+  nn::Rng init(o.seed ^ 0x9905EEDULL);
+  // A small policy head starts near uniform, as CleanRL's orthogonal init with gain 0.01.
+  policy_actions_ = policy_actions(o.spec, o.parameters);
+  actor_ = make_learner_net(features_, o.parameters, init, policy_actions_, 0.01);
+  critic_ = make_learner_net(features_, o.parameters, init, 1, 1.0);
+}
+
+void Ppo::set_training_progress(double fraction) {
+  if (lr_decay_) optimizer_.set_learning_rate(lr_ * std::clamp(1.0 - fraction, 0.0, 1.0));
+}
+
+void Ppo::act(const Observations& observations, std::span<std::uint8_t> actions) {
+  const auto copies = static_cast<std::size_t>(observations.count);
+  last_action_.resize(copies, -1);
+  bumped_.assign(copies, -1);
+  if (features_.bumper) {
+    const bool memory = features_.encoding == Encoding::kMemory;
+    previous_.resize(observations.data.size());
+    for (std::size_t i = 0; i < copies; ++i) {
+      const auto now = observations[static_cast<int>(i)];
+      const std::span<std::uint8_t> before(previous_.data() + i * observations.size,
+                                           observations.size);
+      bumped_[i] = bumped_move(now, before, features_, last_action_[i]);
+      if (memory) std::copy(now.begin(), now.end(), before.begin());
+    }
+  }
+  to_sparse_features(observations, features_, acting_, bumped_);
+  const nn::Matrix log_p = nn::log_softmax_columns(actor_.forward(acting_, nn::Mode::kInference));
+  const nn::Matrix p = log_p.array().exp().matrix();
+  acting_log_probs_.resize(copies);
+  for (int i = 0; i < observations.count; ++i) {
+    actions[i] = choose_action(p, i, rng_, deterministic_);
+    if (p.rows() < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
+    // A forced STOP is learned from as move 0 with no advantage (observe()).
+    const int learned = actions[i] < p.rows() ? actions[i] : 0;
+    acting_log_probs_[static_cast<std::size_t>(i)] = log_p(learned, i);
+    last_action_[static_cast<std::size_t>(i)] = actions[i];
+  }
+}
+
+void Ppo::observe(const Transition& t) {
+  // A new episode starts with no move tried.
+  if (last_action_.size() == static_cast<std::size_t>(t.observations.count))
+    for (int i = 0; i < t.observations.count; ++i)
+      if (t.terminated[i] || t.truncated[i]) last_action_[static_cast<std::size_t>(i)] = -1;
+  if (!training_) return;
+  if (steps_ >= n_steps_) update();  // a driver that never calls learn() still trains
+  const int copies = t.observations.count;
+  if (acting_.cols() != copies)
+    throw std::logic_error("ppo: observe() of a step whose actions act() did not choose");
+  if (steps_ == 0) {
+    copies_ = copies;
+    states_.clear(features_.inputs());
+    bootstrap_.clear(features_.inputs());
+    bootstrap_samples_.clear();
+    actions_.clear();
+    forced_.clear();
+    terminated_.clear();
+    truncated_.clear();
+    rewards_.clear();
+    log_probs_.clear();
+  } else if (copies != copies_) {
+    throw std::invalid_argument("ppo: the number of copies changed within a rollout");
+  }
+  states_.append(acting_);
+  log_probs_.insert(log_probs_.end(), acting_log_probs_.begin(), acting_log_probs_.end());
+  const bool last = steps_ + 1 == n_steps_;
+  for (int i = 0; i < copies; ++i) {
+    if ((t.truncated[i] && !t.terminated[i]) || (last && !t.terminated[i])) {
+      append_sparse_features(
+          t.next_observations[i], features_, bootstrap_,
+          bumped_move(t.next_observations[i], t.observations[i], features_, t.actions[i]));
+      bootstrap_samples_.push_back(steps_ * copies + i);
+    }
+    const bool forced = t.actions[i] >= policy_actions_;
+    rewards_.push_back(forced ? 0.0f : static_cast<float>(reward_scale_ * t.rewards[i]));
+    actions_.push_back(forced ? 0 : t.actions[i]);
+    forced_.push_back(forced);
+  }
+  terminated_.insert(terminated_.end(), t.terminated.begin(), t.terminated.end());
+  truncated_.insert(truncated_.end(), t.truncated.begin(), t.truncated.end());
+  ++steps_;
+}
+
+void Ppo::learn() {
+  if (training_ && steps_ >= n_steps_) update();
+}
+
+void Ppo::update() {
+  const int n = steps_ * copies_;
+  // The critic that the advantages come from is the one before this update: the values of
+  // the whole rollout in one pass, and of the observations it bootstraps from.
+  const nn::Matrix v = critic_.forward(states_, nn::Mode::kInference);
+  const std::vector<nn::Scalar> values(v.data(), v.data() + n);
+  std::vector<nn::Scalar> next_values(static_cast<std::size_t>(n), 0);
+  if (bootstrap_.cols() > 0) {
+    const nn::Matrix b = critic_.forward(bootstrap_, nn::Mode::kInference);
+    for (int j = 0; j < bootstrap_.cols(); ++j)
+      next_values[static_cast<std::size_t>(bootstrap_samples_[j])] = b(0, j);
+  }
+  const Advantages a = estimate_advantages(
+      Rollout{steps_, copies_, rewards_, terminated_, truncated_, values, next_values}, gamma_,
+      gae_lambda_);
+
+  order_.resize(static_cast<std::size_t>(n));
+  for (int epoch = 0; epoch < epochs_; ++epoch) {
+    std::iota(order_.begin(), order_.end(), 0);
+    for (int k = n - 1; k > 0; --k)  // Fisher-Yates with the library's seeded draws
+      std::swap(order_[static_cast<std::size_t>(k)],
+                order_[rng_.below(static_cast<std::uint32_t>(k + 1))]);
+    bool stop = false;
+    for (int m = 0; m < minibatches_ && !stop; ++m) {
+      const std::size_t from = static_cast<std::size_t>(m) * n / minibatches_;
+      const std::size_t to = static_cast<std::size_t>(m + 1) * n / minibatches_;
+      const double kl = train_minibatch(std::span<const int>(order_).subspan(from, to - from),
+                                        a.advantages, a.returns, values);
+      stop = target_kl_ > 0 && kl > 1.5 * target_kl_;
+    }
+    if (stop) break;
+  }
+  steps_ = 0;
+}
+
+double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Scalar> advantages,
+                            std::span<const nn::Scalar> returns,
+                            std::span<const nn::Scalar> values) {
+  const std::size_t m = columns.size();
+  std::vector<std::uint8_t> actions(m);
+  std::vector<nn::Scalar> old_log_probs(m), adv(m), ret(m), old_values(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    const auto k = static_cast<std::size_t>(columns[j]);
+    actions[j] = actions_[k];
+    old_log_probs[j] = log_probs_[k];
+    adv[j] = advantages[k];
+    ret[j] = returns[k];
+    old_values[j] = values[k];
+  }
+  if (normalize_advantage_) normalize(adv);
+  for (std::size_t j = 0; j < m; ++j)
+    if (forced_[static_cast<std::size_t>(columns[j])]) adv[j] = 0;
+
+  const nn::SparseBatch batch = states_.gather(columns);
+  actor_.zero_grad();
+  critic_.zero_grad();
+  const auto surrogate = nn::clipped_surrogate(actor_.forward(batch, nn::Mode::kTrain), actions,
+                                               old_log_probs, adv, clip_, ent_coef_);
+  actor_.backward(surrogate.grad, false);
+  const auto value_loss =
+      nn::clipped_value_loss(critic_.forward(batch, nn::Mode::kTrain), old_values, ret, vf_clip_);
+  critic_.backward(value_loss.grad * static_cast<nn::Scalar>(vf_coef_), false);
+
+  auto params = actor_.parameters();
+  for (auto& p : critic_.parameters()) params.push_back(p);
+  nn::clip_grad_norm(params, max_grad_norm_);
+  optimizer_.step(params);
+  ++updates_;
+  return surrogate.approx_kl;
+}
+
+// As a2c's: the rollout in progress is not kept, since a checkpoint is taken or resumed
+// where the episodes in flight are cut off anyway.
+void Ppo::save(nn::CheckpointWriter& w) {
+  w.add("actor", actor_);
+  w.add("critic", critic_);
+  w.add("optimizer", optimizer_);
+  w.add("rng", rng_);
+  w.set_counter("updates", updates_);
+}
+
+void Ppo::load(const nn::CheckpointReader& r) {
+  // The optimiser steps the actor's parameters, then the critic's (train_minibatch()).
+  auto params = actor_.parameters();
+  for (auto& p : critic_.parameters()) params.push_back(p);
+  nn::Restore(r)
+      .network("actor", actor_)
+      .network("critic", critic_)
+      .optimizer("optimizer", optimizer_, params)
+      .rng("rng", rng_)
+      .counter("updates", updates_)
+      .apply();
+}
+
+}  // namespace svc::agent
