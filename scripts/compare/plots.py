@@ -8,7 +8,7 @@ import matplotlib
 matplotlib.use("Agg")  # files only: the script runs on machines without a display
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .report import SUMMARY_METRICS  # noqa: E402
+from .report import STOP_METRIC, summary_metrics  # noqa: E402
 
 # One colour per agent, the same in every panel; learning agents in the paper's order.
 AGENT_COLOURS = {
@@ -19,6 +19,7 @@ _TITLES = {
     "return": "return", "dirt_cleaned": "dirt cleaned (share)", "efficiency":
     "efficiency (cleaned / step)", "wasted_moves": "wasted moves", "heavy_entries":
     "heavy-dirt entries", "collisions": "collisions", "coverage": "coverage", "steps": "steps",
+    STOP_METRIC: "ended by its own STOP (share)",
 }
 
 
@@ -47,13 +48,17 @@ def _curve_column(curves, *keys):
     return None
 
 
-def plot_figure7(summary, training_logs, path, title=""):
-    """summary: {agent: {metric: (mean, half, n)}}; training_logs: {agent: (steps, curves)}
-    as read_training_log returns (None entries are left out)."""
+def plot_figure7(summary, training_logs, path, title="", stage_ends=None):
+    """summary: {agent: {metric: (mean, half, n)}}, one bar panel per metric;
+    training_logs: {agent: (steps, curves)} as read_training_log returns (None entries are
+    left out); stage_ends: {agent: [steps]} where a curriculum's stages ended, drawn on the
+    learning curves."""
     agents = list(summary)
-    fig = plt.figure(figsize=(16, 11), constrained_layout=True)
-    grid = fig.add_gridspec(3, 4)
-    for k, metric in enumerate(SUMMARY_METRICS):
+    metrics = summary_metrics(summary)
+    bar_rows = (len(metrics) + 3) // 4
+    fig = plt.figure(figsize=(16, 11 + 3.5 * (bar_rows - 2)), constrained_layout=True)
+    grid = fig.add_gridspec(bar_rows + 1, 4)
+    for k, metric in enumerate(metrics):
         ax = fig.add_subplot(grid[k // 4, k % 4])
         means = [summary[a][metric][0] for a in agents]
         halves = [0.0 if math.isnan(summary[a][metric][1]) else summary[a][metric][1]
@@ -71,18 +76,21 @@ def plot_figure7(summary, training_logs, path, title=""):
     panels = [("return", ("mean_return", "episode_return", "return")),
               ("dirt cleaned (share)", ("dirt_cleaned", "mean_dirt_cleaned"))]
     for j, (label, keys) in enumerate(panels):
-        ax = fig.add_subplot(grid[2, 2 * j:2 * j + 2])
+        ax = fig.add_subplot(grid[bar_rows, 2 * j:2 * j + 2])
         drawn = 0
         for i, (agent, (steps, curves)) in enumerate(logs.items()):
             col = _curve_column(curves, *keys)
             if col is None:
                 continue
             window = max(1, len(steps) // 50)
-            ax.plot(steps, _smooth(curves[col], window), label=agent,
-                    color=_colour(agent, i + 2))
+            colour = _colour(agent, i + 2)
+            ax.plot(steps, _smooth(curves[col], window), label=agent, color=colour)
+            for end in (stage_ends or {}).get(agent, [])[:-1]:
+                ax.axvline(end, color=colour, linestyle=":", linewidth=1)
             drawn += 1
         ax.set_title(f"learning curve: {label}")
-        ax.set_xlabel("training steps")
+        ax.set_xlabel("training steps" + (" (dotted: a curriculum's stage ends)"
+                                          if stage_ends else ""))
         ax.grid(alpha=0.3)
         if drawn:
             ax.legend()

@@ -15,6 +15,8 @@ SUMMARY_METRICS = [
     "return", "dirt_cleaned", "efficiency", "wasted_moves", "heavy_entries", "collisions",
     "coverage", "steps",
 ]
+# The full task's extra column: the share of episodes the agent ended by its own STOP.
+STOP_METRIC = "stopped"
 
 
 class ReportError(Exception):
@@ -77,17 +79,35 @@ def write_compare_csv(rows, path):
             w.writerow([_number(r[c]) for c in columns])
 
 
-def summarize(rows, agents):
-    """{agent: {metric: (mean, half width, n)}} for the agents in order."""
+def ended_by_stop(row, max_steps, collision):
+    """1.0 if the episode of this row ended by the agent's own STOP, else 0.0. SPEC ends an
+    episode early only at a wall (collision terminate) or at STOP, and truncates it at
+    max_steps; so it stopped if it ended before max_steps without a terminating wall. With
+    bumps a wall never ends an episode: any early end is a STOP. (A STOP on the very step that
+    reaches max_steps counts as a truncation: the episode's metrics cannot tell them apart.)"""
+    early = row["steps"] < max_steps
+    if collision == "terminate":
+        return 1.0 if early and row["collisions"] == 0 else 0.0
+    return 1.0 if early else 0.0
+
+
+def with_stop_share(rows, max_steps, collision):
+    """The rows, each with the STOP_METRIC column (0 or 1) beside SPEC's metrics."""
+    return [dict(r, **{STOP_METRIC: ended_by_stop(r, max_steps, collision)}) for r in rows]
+
+
+def summarize(rows, agents, metrics=SUMMARY_METRICS):
+    """{agent: {metric: (mean, half width, n)}} for the agents in order. A 0/1 column's
+    mean is a share, and its interval the same Student's t one as the other columns'."""
     out = {}
     for agent in agents:
         mine = [r for r in rows if r["agent"] == agent]
-        out[agent] = {m: mean_ci95([r[m] for r in mine]) for m in SUMMARY_METRICS}
+        out[agent] = {m: mean_ci95([r[m] for r in mine]) for m in metrics}
     return out
 
 
 def _fmt(mean, half, metric):
-    digits = 3 if metric in ("dirt_cleaned", "efficiency", "coverage") else 1
+    digits = 3 if metric in ("dirt_cleaned", "efficiency", "coverage", STOP_METRIC) else 1
     if math.isnan(mean):
         return "n/a"
     if math.isnan(half):
@@ -95,27 +115,37 @@ def _fmt(mean, half, metric):
     return f"{mean:.{digits}f} ± {half:.{digits}f}"
 
 
+def summary_metrics(summary):
+    """The metrics of a summary, in its order (SUMMARY_METRICS, then any extra column)."""
+    return list(next(iter(summary.values()))) if summary else list(SUMMARY_METRICS)
+
+
 def markdown_table(summary):
     """One row per agent; each cell the mean ± the half width of its 95 % interval."""
-    lines = ["| agent | episodes | " + " | ".join(SUMMARY_METRICS) + " |",
-             "|---|---:|" + "---:|" * len(SUMMARY_METRICS)]
+    columns = summary_metrics(summary)
+    lines = ["| agent | episodes | " + " | ".join(columns) + " |",
+             "|---|---:|" + "---:|" * len(columns)]
     for agent, metrics in summary.items():
-        n = metrics[SUMMARY_METRICS[0]][2]
-        cells = [_fmt(*metrics[m][:2], m) for m in SUMMARY_METRICS]
+        n = metrics[columns[0]][2]
+        cells = [_fmt(*metrics[m][:2], m) for m in columns]
         lines.append(f"| {agent} | {n} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
-def write_markdown(summary, path, settings, notes=()):
-    """compare.md: the table, then how it was made (every setting), then any notes."""
-    parts = ["# Agents compared\n",
-             "Mean ± half width of the 95 % confidence interval (Student's t) over the held-out "
-             "episodes. `dirt_cleaned` is the share of the map's dirt cleaned, `efficiency` "
-             "dirt cells cleaned per step (at most 1): the paper's measure of a good cleaner is "
-             "both high.\n",
-             markdown_table(summary),
-             "\n## Settings\n"]
+def write_markdown(summary, path, settings, notes=(), timings=None):
+    """compare.md: the table, then how it was made (every setting), how long each part took
+    (timings: Markdown text), then any notes."""
+    explain = ("Mean ± half width of the 95 % confidence interval (Student's t) over the "
+               "held-out episodes. `dirt_cleaned` is the share of the map's dirt cleaned, "
+               "`efficiency` dirt cells cleaned per step (at most 1): the paper's measure of a "
+               "good cleaner is both high.")
+    if STOP_METRIC in summary_metrics(summary):
+        explain += (f" `{STOP_METRIC}` is the share of episodes the agent ended by its own "
+                    "STOP (not at a wall, not truncated at max_steps).")
+    parts = ["# Agents compared\n", explain + "\n", markdown_table(summary), "\n## Settings\n"]
     parts += [f"- {k}: {v}" for k, v in settings.items()]
+    if timings:
+        parts += ["\n## Time\n", timings]
     if notes:
         parts.append("\n## Notes\n")
         parts += [f"- {n}" for n in notes]

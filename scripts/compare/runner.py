@@ -128,6 +128,7 @@ class Task:
         self.prefix, self.timeout = prefix, timeout
         self.process = None
         self.error = None
+        self.seconds = None
 
 
 def _forward(task, quiet_after):
@@ -163,27 +164,26 @@ def _forward(task, quiet_after):
 
 
 def run_tasks(tasks, jobs, quiet_after=1.0):
-    """Runs the tasks, `jobs` at a time; the first failure stops the others and is raised."""
-    pending = list(tasks)
+    """Runs the tasks, `jobs` at a time; the first failure stops the others and is raised.
+    Each task's wall seconds are left in its `seconds`."""
+    run_chains([[t] for t in tasks], jobs, quiet_after)
+
+
+def run_chains(chains, jobs, quiet_after=1.0):
+    """Runs chains of tasks, `jobs` chains at a time; the tasks of a chain one after the other
+    (a curriculum: each stage starts from the checkpoint of the one before). The first
+    failure stops everything and is raised."""
+    pending = [list(c) for c in chains if c]
     running = []
     failure = None
     try:
         while (pending or running) and failure is None:
             while pending and len(running) < max(1, jobs):
-                t = pending.pop(0)
-                say(f"{t.stage}: {shlex.join(t.command)}")
-                try:
-                    t.process = subprocess.Popen(t.command, stdout=subprocess.PIPE,
-                                                 stderr=subprocess.STDOUT,
-                                                 stdin=subprocess.DEVNULL)
-                except OSError as e:
-                    raise StageError(t.stage, f"cannot start: {e.strerror}", t.command)
-                t.started = time.monotonic()
-                t.thread = threading.Thread(target=_forward, args=(t, quiet_after), daemon=True)
-                t.thread.start()
-                running.append(t)
+                chain = pending.pop(0)
+                running.append((_start(chain.pop(0), quiet_after), chain))
             time.sleep(0.05)
-            for t in list(running):
+            for entry in list(running):
+                t, rest = entry
                 code = t.process.poll()
                 if code is None:
                     if time.monotonic() - t.started > t.timeout:
@@ -195,15 +195,18 @@ def run_tasks(tasks, jobs, quiet_after=1.0):
                         break
                     continue
                 t.thread.join(timeout=10)
-                running.remove(t)
+                t.seconds = time.monotonic() - t.started
+                running.remove(entry)
                 if code != 0:
                     failure = StageError(t.stage, f"exit status {code} (log: {t.log_path})",
                                          t.command, _tail(t.log_path))
                     break
-                say(f"{t.stage}: done in {time.monotonic() - t.started:.0f} s")
+                say(f"{t.stage}: done in {t.seconds:.1f} s")
+                if rest:  # the chain's next task takes this one's place at once
+                    running.append((_start(rest.pop(0), quiet_after), rest))
     finally:
         # On a failure, Ctrl-C or anything else: leave no agent running behind us.
-        for t in running:
+        for t, _ in running:
             if t.process and t.process.poll() is None:
                 t.process.terminate()
                 try:
@@ -213,3 +216,16 @@ def run_tasks(tasks, jobs, quiet_after=1.0):
                     t.process.wait()
     if failure:
         raise failure
+
+
+def _start(t, quiet_after):
+    say(f"{t.stage}: {shlex.join(t.command)}")
+    try:
+        t.process = subprocess.Popen(t.command, stdout=subprocess.PIPE,
+                                     stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+    except OSError as e:
+        raise StageError(t.stage, f"cannot start: {e.strerror}", t.command)
+    t.started = time.monotonic()
+    t.thread = threading.Thread(target=_forward, args=(t, quiet_after), daemon=True)
+    t.thread.start()
+    return t

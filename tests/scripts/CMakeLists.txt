@@ -7,7 +7,20 @@ add_test(NAME compare_agents.stand_ins
   COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_agents.py)
 set_tests_properties(compare_agents.stand_ins PROPERTIES TIMEOUT 300)
 
-# End to end on the real programs, on a tiny budget and map.
+# Budgets, tasks and the STOP share: the command lines of a dry run on the real svc-agent
+# (on the stand-ins when the agents are not built).
+if(TARGET svc-agent)
+  add_test(NAME compare_agents.budgets
+    COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_budgets.py
+            ${CMAKE_BINARY_DIR})
+else()
+  add_test(NAME compare_agents.budgets
+    COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_budgets.py)
+endif()
+set_tests_properties(compare_agents.budgets PROPERTIES TIMEOUT 300)
+
+# End to end on the real programs, on a tiny budget and map: the horizon task, and the full
+# task with a two-stage curriculum and deterministic evaluation.
 if(TARGET svc-server AND TARGET svc-agent)
   add_test(NAME compare_agents.end_to_end
     COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_end_to_end.py

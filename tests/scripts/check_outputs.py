@@ -12,8 +12,9 @@ SUMMARY_COLUMNS = ["return", "dirt_cleaned", "efficiency", "wasted_moves", "heav
                    "collisions", "coverage", "steps"]
 
 
-def check_outputs(test, out, agents, episodes, films=()):
-    """`test` is a unittest.TestCase; `films` the agents whose GIF must exist."""
+def check_outputs(test, out, agents, episodes, films=(), extra_columns=()):
+    """`test` is a unittest.TestCase; `films` the agents whose GIF must exist;
+    `extra_columns` the summary's columns beyond SPEC's (the full task's `stopped`)."""
     # compare.csv: the columns, one row per episode and agent, values in their ranges.
     with open(os.path.join(out, "compare.csv"), newline="") as f:
         reader = csv.DictReader(f)
@@ -53,12 +54,12 @@ def check_outputs(test, out, agents, episodes, films=()):
         md = f.read()
     header = next(line for line in md.splitlines() if line.startswith("| agent |"))
     test.assertEqual([c.strip() for c in header.strip("|").split("|")],
-                     ["agent", "episodes"] + SUMMARY_COLUMNS)
+                     ["agent", "episodes"] + SUMMARY_COLUMNS + list(extra_columns))
     for a in agents:
         line = next((x for x in md.splitlines() if x.startswith(f"| {a} |")), None)
         test.assertIsNotNone(line, f"compare.md has a row for {a}")
         cells = [c.strip() for c in line.strip("|").split("|")]
-        test.assertEqual(len(cells), 2 + len(SUMMARY_COLUMNS))
+        test.assertEqual(len(cells), 2 + len(SUMMARY_COLUMNS) + len(extra_columns))
         test.assertEqual(int(cells[1]), episodes)
         dirt = float(cells[2 + SUMMARY_COLUMNS.index("dirt_cleaned")].split()[0])
         test.assertGreaterEqual(dirt, 0.0)

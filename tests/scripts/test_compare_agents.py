@@ -134,7 +134,7 @@ class ScriptOnStandIns(unittest.TestCase):
         self.assert_server_stopped(r.stdout)
         with open(os.path.join(out, "compare.md")) as f:
             md = f.read()
-        self.assertIn("seeds 1000001..1000004", md)  # held out: disjoint from training 1..8
+        self.assertIn("seeds 1000001..1000004", md)  # held out: disjoint from training 1..16
 
     def test_a_failing_stage_names_itself_and_its_command(self):
         r = run_script(self.TINY + ["--out", os.path.join(self.dir.name, "r")],
