@@ -12,6 +12,8 @@ add_library(svc_agents STATIC
   src/svc_a2c.cc
   src/a2c.cc
   src/ppo.cc
+  src/on_policy_rollout.cc
+  src/bumper_input.cc
   src/reinforce.cc
   src/returns.cc
   src/resilient_vector_env.cc

@@ -75,97 +75,42 @@ void Ppo::set_training_progress(double fraction) {
 }
 
 void Ppo::act(const Observations& observations, std::span<std::uint8_t> actions) {
-  const auto copies = static_cast<std::size_t>(observations.count);
-  last_action_.resize(copies, -1);
-  bumped_.assign(copies, -1);
-  if (features_.bumper) {
-    const bool memory = features_.encoding == Encoding::kMemory;
-    previous_.resize(observations.data.size());
-    for (std::size_t i = 0; i < copies; ++i) {
-      const auto now = observations[static_cast<int>(i)];
-      const std::span<std::uint8_t> before(previous_.data() + i * observations.size,
-                                           observations.size);
-      bumped_[i] = bumped_move(now, before, features_, last_action_[i]);
-      if (memory) std::copy(now.begin(), now.end(), before.begin());
-    }
-  }
-  to_sparse_features(observations, features_, acting_, bumped_);
+  to_sparse_features(observations, features_, acting_, bumper_.sense(observations, features_));
   const nn::Matrix log_p = nn::log_softmax_columns(actor_.forward(acting_, nn::Mode::kInference));
   const nn::Matrix p = log_p.array().exp().matrix();
-  acting_log_probs_.resize(copies);
+  acting_log_probs_.resize(static_cast<std::size_t>(observations.count));
   for (int i = 0; i < observations.count; ++i) {
     actions[i] = choose_action(p, i, rng_, deterministic_);
     if (p.rows() < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
-    // A forced STOP is learned from as move 0 with no advantage (observe()).
+    // A forced STOP is learned from as move 0 with no advantage (OnPolicyRollout).
     const int learned = actions[i] < p.rows() ? actions[i] : 0;
     acting_log_probs_[static_cast<std::size_t>(i)] = log_p(learned, i);
-    last_action_[static_cast<std::size_t>(i)] = actions[i];
+    bumper_.chose(i, actions[i]);
   }
 }
 
 void Ppo::observe(const Transition& t) {
-  // A new episode starts with no move tried.
-  if (last_action_.size() == static_cast<std::size_t>(t.observations.count))
-    for (int i = 0; i < t.observations.count; ++i)
-      if (t.terminated[i] || t.truncated[i]) last_action_[static_cast<std::size_t>(i)] = -1;
+  bumper_.episodes_ended(t);
   if (!training_) return;
-  if (steps_ >= n_steps_) update();  // a driver that never calls learn() still trains
-  const int copies = t.observations.count;
-  if (acting_.cols() != copies)
-    throw std::logic_error("ppo: observe() of a step whose actions act() did not choose");
-  if (steps_ == 0) {
-    copies_ = copies;
-    states_.clear(features_.inputs());
-    bootstrap_.clear(features_.inputs());
-    bootstrap_samples_.clear();
-    actions_.clear();
-    forced_.clear();
-    terminated_.clear();
-    truncated_.clear();
-    rewards_.clear();
-    log_probs_.clear();
-  } else if (copies != copies_) {
-    throw std::invalid_argument("ppo: the number of copies changed within a rollout");
-  }
-  states_.append(acting_);
+  if (rollout_.steps() >= n_steps_) update();  // a driver that never calls learn() still trains
+  if (rollout_.steps() == 0) log_probs_.clear();
+  rollout_.add(acting_, t, features_, policy_actions_, reward_scale_,
+               rollout_.steps() + 1 == n_steps_);
   log_probs_.insert(log_probs_.end(), acting_log_probs_.begin(), acting_log_probs_.end());
-  const bool last = steps_ + 1 == n_steps_;
-  for (int i = 0; i < copies; ++i) {
-    if ((t.truncated[i] && !t.terminated[i]) || (last && !t.terminated[i])) {
-      append_sparse_features(
-          t.next_observations[i], features_, bootstrap_,
-          bumped_move(t.next_observations[i], t.observations[i], features_, t.actions[i]));
-      bootstrap_samples_.push_back(steps_ * copies + i);
-    }
-    const bool forced = t.actions[i] >= policy_actions_;
-    rewards_.push_back(forced ? 0.0f : static_cast<float>(reward_scale_ * t.rewards[i]));
-    actions_.push_back(forced ? 0 : t.actions[i]);
-    forced_.push_back(forced);
-  }
-  terminated_.insert(terminated_.end(), t.terminated.begin(), t.terminated.end());
-  truncated_.insert(truncated_.end(), t.truncated.begin(), t.truncated.end());
-  ++steps_;
 }
 
 void Ppo::learn() {
-  if (training_ && steps_ >= n_steps_) update();
+  if (training_ && rollout_.steps() >= n_steps_) update();
 }
 
 void Ppo::update() {
-  const int n = steps_ * copies_;
+  const int n = rollout_.samples();
   // The critic that the advantages come from is the one before this update: the values of
   // the whole rollout in one pass, and of the observations it bootstraps from.
-  const nn::Matrix v = critic_.forward(states_, nn::Mode::kInference);
+  const nn::Matrix v = critic_.forward(rollout_.states(), nn::Mode::kInference);
   const std::vector<nn::Scalar> values(v.data(), v.data() + n);
-  std::vector<nn::Scalar> next_values(static_cast<std::size_t>(n), 0);
-  if (bootstrap_.cols() > 0) {
-    const nn::Matrix b = critic_.forward(bootstrap_, nn::Mode::kInference);
-    for (int j = 0; j < bootstrap_.cols(); ++j)
-      next_values[static_cast<std::size_t>(bootstrap_samples_[j])] = b(0, j);
-  }
-  const Advantages a = estimate_advantages(
-      Rollout{steps_, copies_, rewards_, terminated_, truncated_, values, next_values}, gamma_,
-      gae_lambda_);
+  const std::vector<nn::Scalar> next_values = rollout_.next_values(critic_);
+  const Advantages a = estimate_advantages(rollout_.view(values, next_values), gamma_, gae_lambda_);
 
   order_.resize(static_cast<std::size_t>(n));
   for (int epoch = 0; epoch < epochs_; ++epoch) {
@@ -183,7 +128,7 @@ void Ppo::update() {
     }
     if (stop) break;
   }
-  steps_ = 0;
+  rollout_.clear();
 }
 
 double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Scalar> advantages,
@@ -194,7 +139,7 @@ double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Sc
   std::vector<nn::Scalar> old_log_probs(m), adv(m), ret(m), old_values(m);
   for (std::size_t j = 0; j < m; ++j) {
     const auto k = static_cast<std::size_t>(columns[j]);
-    actions[j] = actions_[k];
+    actions[j] = rollout_.actions()[k];
     old_log_probs[j] = log_probs_[k];
     adv[j] = advantages[k];
     ret[j] = returns[k];
@@ -202,9 +147,9 @@ double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Sc
   }
   if (normalize_advantage_) normalize(adv);
   for (std::size_t j = 0; j < m; ++j)
-    if (forced_[static_cast<std::size_t>(columns[j])]) adv[j] = 0;
+    if (rollout_.forced()[static_cast<std::size_t>(columns[j])]) adv[j] = 0;
 
-  const nn::SparseBatch batch = states_.gather(columns);
+  const nn::SparseBatch batch = rollout_.states().gather(columns);
   actor_.zero_grad();
   critic_.zero_grad();
   const auto surrogate = nn::clipped_surrogate(actor_.forward(batch, nn::Mode::kTrain), actions,

@@ -39,7 +39,9 @@
 #include <vector>
 
 #include "svc/agent/agent.h"
+#include "svc/agent/bumper_input.h"
 #include "svc/agent/features.h"
+#include "svc/agent/on_policy_rollout.h"
 #include "svc/agent/registry.h"
 #include "svc/nn/adam.h"
 #include "svc/nn/rng.h"
@@ -84,21 +86,10 @@ class Ppo : public Agent {
   // the log-probability of its action under the weights that chose it.
   nn::SparseBatch acting_;
   std::vector<nn::Scalar> acting_log_probs_;
-  // Per copy: the action act() chose last (-1 at an episode's start) and the bumper input of
-  // act()'s observation; memory mode: act()'s last observation of each copy.
-  std::vector<int> last_action_, bumped_;
-  std::vector<std::uint8_t> previous_;
-
-  // The rollout so far, sample k = t * copies + i; bootstrap holds the next observations
-  // whose values GAE needs (truncated copies' final observations and, at the last step,
-  // every copy's not terminated), bootstrap_samples the samples they belong to.
-  int steps_ = 0, copies_ = 0;
-  nn::SparseBatch states_, bootstrap_;
-  std::vector<int> bootstrap_samples_;
-  std::vector<std::uint8_t> actions_, terminated_, truncated_, forced_;
-  std::vector<float> rewards_;
-  std::vector<nn::Scalar> log_probs_;
-  std::vector<int> order_;  // the rollout's samples, shuffled for each epoch
+  BumperInput bumper_;
+  OnPolicyRollout rollout_;
+  std::vector<nn::Scalar> log_probs_;  // the behaviour policy's, per sample of the rollout
+  std::vector<int> order_;             // the rollout's samples, shuffled for each epoch
 };
 
 }  // namespace svc::agent
