@@ -209,3 +209,21 @@ TEST_CASE("A learner walled in on all four sides stops instead of bumping") {
     }
   }
 }
+
+TEST_CASE("a2c never walks into a wall it sees: its moves into walls are masked") {
+  test::LocalServer server;
+  auto collisions = [&](const std::string& mask) {
+    RunOptions e = server.options("a2c");  // untrained: a near-uniform policy, as a random walk
+    e.parameters.set("mask_walls=" + mask);
+    e.episodes = 8;
+    e.envs = 4;
+    e.seed = 77;
+    std::ostringstream out;
+    std::uint64_t total = 0;
+    for (const auto& r : run_eval(e, out)) total += r.info.collisions;
+    return total;
+  };
+  REQUIRE(collisions("1") == 0);
+  // The same policy unmasked bumps into the walls of these 12 x 12 maps many times.
+  REQUIRE(collisions("0") > 20);
+}

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "spec_sizes.h"
+#include "svc/agent/action_mask.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/returns.h"
 #include "svc/nn/checkpoint.h"
@@ -34,6 +35,7 @@ A2c::A2c(AgentOptions& o)
       reward_scale_(o.parameters.number("reward_scale", 0.1)),
       lr_(o.parameters.number("lr", 7e-4)),
       lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
+      mask_walls_(o.parameters.integer("mask_walls", 1) != 0),
       optimizer_({.learning_rate = lr_,
                   .alpha = o.parameters.number("rms_alpha", 0.99),
                   .epsilon = o.parameters.number("rms_eps", 1e-5)}),
@@ -71,7 +73,11 @@ void A2c::act(const Observations& observations, std::span<std::uint8_t> actions)
     }
   }
   to_sparse_features(observations, features_, acting_, bumped_);
-  const nn::Matrix p = nn::softmax_columns(actor_.forward(acting_, nn::Mode::kInference));
+  nn::Matrix logits = actor_.forward(acting_, nn::Mode::kInference);
+  if (mask_walls_)
+    for (int i = 0; i < observations.count; ++i)
+      mask_moves(logits, i, blocked_moves(observations[i], features_));
+  const nn::Matrix p = nn::softmax_columns(logits);
   for (int i = 0; i < observations.count; ++i) {
     actions[i] = choose_action(p, i, rng_, deterministic_);
     if (p.rows() < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
@@ -94,6 +100,7 @@ void A2c::observe(const Transition& t) {
     bootstrap_samples_.clear();
     actions_.clear();
     forced_.clear();
+    blocked_.clear();
     terminated_.clear();
     truncated_.clear();
     rewards_.clear();
@@ -116,6 +123,7 @@ void A2c::observe(const Transition& t) {
     rewards_.push_back(forced ? 0.0f : static_cast<float>(reward_scale_ * t.rewards[i]));
     actions_.push_back(forced ? 0 : t.actions[i]);
     forced_.push_back(forced);
+    blocked_.push_back(mask_walls_ ? blocked_moves(t.observations[i], features_) : 0);
   }
   terminated_.insert(terminated_.end(), t.terminated.begin(), t.terminated.end());
   truncated_.insert(truncated_.end(), t.truncated.begin(), t.truncated.end());
@@ -146,8 +154,9 @@ void A2c::update() {
   std::vector<nn::Scalar> advantages = a.advantages;
   for (int k = 0; k < n; ++k)
     if (forced_[static_cast<std::size_t>(k)]) advantages[static_cast<std::size_t>(k)] = 0;
-  const auto pg = nn::policy_gradient(actor_.forward(states_, nn::Mode::kTrain), actions_,
-                                      advantages, ent_coef_);
+  nn::Matrix logits = actor_.forward(states_, nn::Mode::kTrain);
+  for (int k = 0; k < n; ++k) mask_moves(logits, k, blocked_[static_cast<std::size_t>(k)]);
+  const auto pg = nn::policy_gradient(logits, actions_, advantages, ent_coef_);
   actor_.backward(pg.grad, false);
   const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));
   critic_.backward(vf.grad * static_cast<nn::Scalar>(vf_coef_), false);

@@ -162,18 +162,24 @@ void to_sparse_features(const Observations& observations, const FeatureSpec& spe
                            bumped.empty() ? -1 : bumped[static_cast<std::size_t>(i)]);
 }
 
-bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
+std::uint8_t blocked_moves(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
   const int c = spec.side / 2;
-  if (spec.encoding == Encoding::kMemory) {
-    const std::uint8_t* wall = observation.data() + v1::MEMORY_KIND_WALL * spec.frame_cells;
-    const auto at = [&](int row, int col) { return wall[row * spec.side + col] != 0; };
-    return at(c - 1, c) && at(c, c - 1) && at(c, c + 1) && at(c + 1, c);
+  // In SPEC's action order: UP (row - 1), LEFT (col - 1), RIGHT (col + 1), DOWN (row + 1).
+  constexpr int kRow[4] = {-1, 0, 0, 1}, kCol[4] = {0, -1, 1, 0};
+  const std::uint8_t* plane = spec.encoding == Encoding::kMemory
+                                  ? observation.data() + v1::MEMORY_KIND_WALL * spec.frame_cells
+                                  : observation.data() + (spec.frames - 1) * spec.frame_cells;
+  std::uint8_t blocked = 0;
+  for (int a = 0; a < 4; ++a) {
+    const std::uint8_t v = plane[(c + kRow[a]) * spec.side + c + kCol[a]];
+    const bool wall = spec.encoding == Encoding::kMemory ? v != 0 : kChannel[v] == kWallChannel;
+    blocked |= static_cast<std::uint8_t>(wall) << a;
   }
-  const std::uint8_t* frame = observation.data() + (spec.frames - 1) * spec.frame_cells;
-  const auto at = [&](int row, int col) {
-    return kChannel[frame[row * spec.side + col]] == kWallChannel;
-  };
-  return at(c - 1, c) && at(c, c - 1) && at(c, c + 1) && at(c + 1, c);
+  return blocked;
+}
+
+bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
+  return blocked_moves(observation, spec) == 0xF;
 }
 
 }  // namespace svc::agent

@@ -14,7 +14,10 @@
 // rms_eps 1e-5, hidden1 256, hidden2 64 (separate actor and critic MLPs, ReLU), reward_scale
 // 0.1 (rewards are multiplied by it for learning only: a wall costs -1 per dirt cell left,
 // tens of reward units, and would swamp the clipped gradient), with_stop 0 (the four moves, as
-// the random walk), frames 1 (input: features.h; a2c always takes the one-hot encoding).
+// the random walk), frames 1 (input: features.h; a2c always takes the one-hot encoding),
+// mask_walls 1 (invalid-action masking: a move into a wall the window shows beside the robot
+// gets probability 0, in acting and in the update alike; 0 lets the policy learn to avoid
+// walls from their penalty alone).
 #pragma once
 
 #include <vector>
@@ -50,7 +53,7 @@ class A2c : public Agent {
   int n_steps_, policy_actions_ = 4;
   double gamma_, gae_lambda_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
   double lr_;
-  bool lr_decay_;
+  bool lr_decay_, mask_walls_;
   nn::Sequential actor_, critic_;
   nn::RmsProp optimizer_;
   nn::Rng rng_;
@@ -70,6 +73,7 @@ class A2c : public Agent {
   nn::SparseBatch states_, bootstrap_;
   std::vector<int> bootstrap_samples_;
   std::vector<std::uint8_t> actions_, terminated_, truncated_, forced_;
+  std::vector<std::uint8_t> blocked_;  // each sample's blocked_moves() (mask_walls)
   std::vector<float> rewards_;
 };
 

@@ -69,6 +69,9 @@ void append_sparse_features(std::span<const std::uint8_t> observation, const Fea
 // with only the four moves a walled-in start (about one map in a hundred at 100 x 100) would
 // otherwise bump for the whole episode.
 bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spec);
+// The moves into a wall the observation shows beside the robot: bit a for action a (0..3).
+// The sensor always shows the four neighbours, so a learner that masks these never collides.
+std::uint8_t blocked_moves(std::span<const std::uint8_t> observation, const FeatureSpec& spec);
 constexpr std::uint8_t kStopAction = 4;
 
 // The grey encoding of all bytes (SVC-A2C's input).
