@@ -210,10 +210,12 @@ TEST_CASE("A learner walled in on all four sides stops instead of bumping") {
   }
 }
 
-TEST_CASE("a2c never walks into a wall it sees: its moves into walls are masked") {
+TEST_CASE("a2c and reinforce never walk into a wall they see: their moves into walls are masked") {
   test::LocalServer server;
+  const std::string algo = GENERATE("a2c", "reinforce");
+  CAPTURE(algo);
   auto collisions = [&](const std::string& mask) {
-    RunOptions e = server.options("a2c");  // untrained: a near-uniform policy, as a random walk
+    RunOptions e = server.options(algo);  // untrained: a near-uniform policy, as a random walk
     e.parameters.set("mask_walls=" + mask);
     e.episodes = 8;
     e.envs = 4;

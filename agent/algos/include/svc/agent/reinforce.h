@@ -18,7 +18,8 @@
 // batch_steps 512, hidden1 256, hidden2 64 (coarse_hidden 64 for the memory input),
 // reward_scale 0.1 (learning only, as in a2c), max_grad_norm 1, normalize_advantage 1,
 // with_stop 0 (the four moves, as the random walk), frames 1 (the one-hot or memory input of
-// features.h).
+// features.h), mask_walls 1 (moves into a wall the window shows get probability 0, as in
+// a2c: action_mask.h).
 #pragma once
 
 #include <vector>
@@ -68,7 +69,7 @@ class Reinforce : public Agent {
 
   double gamma_, ent_coef_, reward_scale_, max_grad_norm_;
   int horizon_, batch_steps_;
-  bool normalize_;
+  bool normalize_, mask_walls_;
   nn::Sequential policy_, value_;
   nn::Adam policy_optimizer_, value_optimizer_;
   nn::Rng rng_;
