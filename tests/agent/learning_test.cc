@@ -90,8 +90,9 @@ TEST_CASE("svc-a2c cleans clearly more than the random walk", "[learning]") {
 // bit for bit: the server cannot put its environments back mid-episode, so the resumed run
 // starts new episodes on new maps (continuation_seed.h) and its trajectory differs from
 // there on; everything on the agent's side is restored exactly (algos/agent_state_test.cc).
-// Measured at this budget: uninterrupted 0.658 (seeds 2 and 3: 0.694, 0.692), resumed
-// 0.769, random 0.458; the bar is the uninterrupted run minus 0.1, beyond the seeds' spread.
+// Measured at this budget before a2c masked its moves into walls: uninterrupted 0.658 (seeds
+// 2 and 3: 0.694, 0.692), resumed 0.769, random 0.458; with the mask 0.785 and 0.785. The
+// bar is the uninterrupted run minus 0.1, beyond the seeds' spread.
 TEST_CASE("a2c resumed halfway learns as well as the same run left alone", "[learning]") {
   test::LocalServer server;
   const double random = dirt_cleaned(server, "random", "");
