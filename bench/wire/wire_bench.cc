@@ -1,7 +1,10 @@
 // wire_bench: what the wire costs. (a) the floor: a bare ZeroMQ DEALER/ROUTER ping-pong with
 // the reply size of one step; (b) one environment stepped in lock-step; (c) batches of N
-// copies a request; (d) the server's resident memory holding 4096 copies of 100 x 100.
+// copies a request; (d) the server's resident memory holding 4096 copies of 100 x 100;
+// (e) head-of-line blocking: a light client's latency beside heavy ones (head_of_line.h).
 // Every loop is bounded by time and count. Readable lines, then one JSON object.
+//   wire_bench [--scenario all|throughput|hol] [--server BINARY] [svc-server flags...]
+// (--server measures another build's server, e.g. for a before/after table.)
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -20,6 +23,7 @@
 #include <vector>
 #include <zmq.hpp>
 
+#include "head_of_line.h"
 #include "server_process.h"
 #include "svc/client/client.h"
 
@@ -141,6 +145,16 @@ class FloorEcho {
   pid_t child_ = -1;
 };
 
+// The 1-, 5- and 15-minute load averages: figures from a shared machine need them beside.
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  in >> a >> b >> c;
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f %.2f %.2f", a, b, c);
+  return text;
+}
+
 long rss_kib(pid_t pid) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");
   std::string line;
@@ -157,102 +171,145 @@ std::vector<std::uint8_t> random_actions(int n, std::uint32_t& state) {
   return a;
 }
 
+void print_latency_json(const char* name, const svc::bench::Latency& l) {
+  std::printf(", \"%s_p50_ms\": %.3f, \"%s_p99_ms\": %.3f, \"%s_max_ms\": %.3f", name, l.p50_ms,
+              name, l.p99_ms, name, l.max_ms);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc == 4 && std::string(argv[1]) == "--floor-echo") {
     return floor_echo(std::stoul(argv[2]), argv[3]);
   }
+  std::string scenario = "all", binary = SVC_SERVER_BINARY;
   // Any other arguments go to the server, e.g. --threads 1.
   std::vector<std::string> server_args = {"--log-level", "warn", "--max-copies-total", "8192"};
-  for (int i = 1; i < argc; ++i) server_args.emplace_back(argv[i]);
-  svc::testing::ServerProcess server(SVC_SERVER_BINARY, server_args);
-  svc::Client client(server.endpoint());
-  std::printf("svc wire_bench against %s (svc-server %s, pid %d)\n", server.endpoint().c_str(),
-              client.hello().server_version().c_str(), int(server.pid()));
-  const v1::EnvConfig config;  // SPEC.md defaults: 100 x 100, 4 x 11 x 11 grey frames
-  v1::EnvConfig bump;
-  bump.set_collision(v1::COLLISION_BUMP);  // long episodes: steps, not resets, are measured
-
-  // The size of one step's exchange, for the floor.
-  const auto single = client.make(bump, 1, 1).handle;
-  client.reset(single);
-  v1::Request probe;
-  probe.mutable_step()->set_handle(single);
-  probe.mutable_step()->set_actions(std::string(1, '\0'));
-  const v1::Response probe_reply = client.call(probe);
-  probe.set_request_id(1);
-  const std::size_t request_size = probe.ByteSizeLong();
-  const std::size_t reply_size = probe_reply.ByteSizeLong();
-
-  svc::Batch batch;  // reused: the client's allocation-free path
-  std::uint32_t state = 1;
-  std::vector<std::vector<std::uint8_t>> one_actions;
-  for (int k = 0; k < 8; ++k) one_actions.push_back(random_actions(1, state));
-  int j = 0;
-  FloorEcho echo(request_size, reply_size);
-  const auto [floor, lockstep] =
-      per_second_interleaved(echo, [&] { client.step(single, one_actions[j++ & 7], batch); });
-  std::printf(
-      "(a) floor: bare ZeroMQ DEALER/ROUTER, %zu B request, %zu B reply: %.0f round trips/s"
-      " (%.1f us)\n",
-      request_size, reply_size, floor, 1e6 / floor);
-  std::printf("(b) lock-step, 1 env: %.0f steps/s (%.2f x floor)\n", lockstep, lockstep / floor);
-  client.close(single);
-
-  std::vector<std::pair<int, double>> batched;
-  double floor_256 = 0;
-  std::size_t reply_256 = 0;
-  for (int n : {1, 16, 64, 256, 1024}) {
-    const auto h = client.make(bump, n, 100).handle;
-    client.reset(h);
-    std::vector<std::vector<std::uint8_t>> actions;
-    for (int k = 0; k < 8; ++k) actions.push_back(random_actions(n, state));
-    int k = 0;
-    double requests = 0;
-    if (n == 256) {
-      v1::Request step;
-      step.set_request_id(1);
-      step.mutable_step()->set_handle(h);
-      step.mutable_step()->set_actions(std::string(n, '\0'));
-      const std::size_t reply = client.call(step).ByteSizeLong();
-      FloorEcho echo_256(step.ByteSizeLong(), reply);
-      std::tie(floor_256, requests) = per_second_interleaved(
-          echo_256, [&] { client.step(h, actions[k++ & 7], batch); }, 20);
-      reply_256 = reply;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--scenario" && i + 1 < argc) {
+      scenario = argv[++i];
+    } else if (std::string(argv[i]) == "--server" && i + 1 < argc) {
+      binary = argv[++i];
     } else {
-      requests = per_second([&] { client.step(h, actions[k++ & 7], batch); }, 20);
+      server_args.emplace_back(argv[i]);
     }
-    batched.emplace_back(n, requests * n);
-    std::printf("(c) batched, %4d copies/request: %10.0f env steps/s (%8.0f requests/s)\n", n,
-                requests * n, requests);
-    if (n == 256) {
-      std::printf("    floor at that reply size (%zu B): %.0f round trips/s (%.2f x)\n", reply_256,
-                  floor_256, requests / floor_256);
-    }
-    client.close(h);
   }
+  if (scenario != "all" && scenario != "throughput" && scenario != "hol") {
+    std::fprintf(stderr, "wire_bench: --scenario is all, throughput or hol, not %s\n",
+                 scenario.c_str());
+    return 2;
+  }
+  const bool throughput = scenario != "hol", head_of_line = scenario != "throughput";
+  svc::testing::ServerProcess server(binary, server_args);
+  svc::Client client(server.endpoint());
+  std::printf("svc wire_bench against %s (svc-server %s, pid %d), load average %s\n",
+              server.endpoint().c_str(), client.hello().server_version().c_str(), int(server.pid()),
+              load_average().c_str());
+  double floor = 0, lockstep = 0, floor_256 = 0, over_floor_256 = 0;
+  std::vector<std::pair<int, double>> batched;
+  long rss_before = 0, rss_4096 = 0;
+  if (throughput) {
+    const v1::EnvConfig config;  // SPEC.md defaults: 100 x 100, 4 x 11 x 11 grey frames
+    v1::EnvConfig bump;
+    bump.set_collision(v1::COLLISION_BUMP);  // long episodes: steps, not resets, are measured
 
-  // A fresh server, so that memory kept from the phases above does not count.
-  svc::testing::ServerProcess fresh(SVC_SERVER_BINARY, {"--log-level", "warn"});
-  svc::Client fresh_client(fresh.endpoint());
-  fresh_client.hello();
-  const long rss_before = rss_kib(fresh.pid());
-  const auto big = fresh_client.make(config, 4096, 7).handle;
-  fresh_client.reset(big);
-  fresh_client.step(big, random_actions(4096, state));
-  const long rss_4096 = rss_kib(fresh.pid());
-  std::printf("(d) server RSS: %.1f MiB idle, %.1f MiB with 4096 copies of 100x100\n",
-              rss_before / 1024.0, rss_4096 / 1024.0);
-  fresh_client.close(big);
+    // The size of one step's exchange, for the floor.
+    const auto single = client.make(bump, 1, 1).handle;
+    client.reset(single);
+    v1::Request probe;
+    probe.mutable_step()->set_handle(single);
+    probe.mutable_step()->set_actions(std::string(1, '\0'));
+    const v1::Response probe_reply = client.call(probe);
+    probe.set_request_id(1);
+    const std::size_t request_size = probe.ByteSizeLong();
+    const std::size_t reply_size = probe_reply.ByteSizeLong();
 
-  std::printf(
-      "{\"floor_rtt_per_s\": %.0f, \"lockstep_steps_per_s\": %.0f, "
-      "\"lockstep_over_floor\": %.3f",
-      floor, lockstep, lockstep / floor);
-  for (const auto& [n, rate] : batched) std::printf(", \"batched_steps_per_s_%d\": %.0f", n, rate);
-  std::printf(", \"floor_rtt_per_s_256_copy_reply\": %.0f", floor_256);
-  std::printf(", \"server_rss_mib_idle\": %.1f, \"server_rss_mib_4096_copies\": %.1f}\n",
-              rss_before / 1024.0, rss_4096 / 1024.0);
+    svc::Batch batch;  // reused: the client's allocation-free path
+    std::uint32_t state = 1;
+    std::vector<std::vector<std::uint8_t>> one_actions;
+    for (int k = 0; k < 8; ++k) one_actions.push_back(random_actions(1, state));
+    int j = 0;
+    FloorEcho echo(request_size, reply_size);
+    std::tie(floor, lockstep) =
+        per_second_interleaved(echo, [&] { client.step(single, one_actions[j++ & 7], batch); });
+    std::printf(
+        "(a) floor: bare ZeroMQ DEALER/ROUTER, %zu B request, %zu B reply: %.0f round trips/s"
+        " (%.1f us)\n",
+        request_size, reply_size, floor, 1e6 / floor);
+    std::printf("(b) lock-step, 1 env: %.0f steps/s (%.2f x floor)\n", lockstep, lockstep / floor);
+    client.close(single);
+
+    std::size_t reply_256 = 0;
+    for (int n : {1, 16, 64, 256, 1024}) {
+      const auto h = client.make(bump, n, 100).handle;
+      client.reset(h);
+      std::vector<std::vector<std::uint8_t>> actions;
+      for (int k = 0; k < 8; ++k) actions.push_back(random_actions(n, state));
+      int k = 0;
+      double requests = 0;
+      if (n == 256) {
+        v1::Request step;
+        step.set_request_id(1);
+        step.mutable_step()->set_handle(h);
+        step.mutable_step()->set_actions(std::string(n, '\0'));
+        const std::size_t reply = client.call(step).ByteSizeLong();
+        FloorEcho echo_256(step.ByteSizeLong(), reply);
+        std::tie(floor_256, requests) = per_second_interleaved(
+            echo_256, [&] { client.step(h, actions[k++ & 7], batch); }, 20);
+        reply_256 = reply;
+        over_floor_256 = requests / floor_256;
+      } else {
+        requests = per_second([&] { client.step(h, actions[k++ & 7], batch); }, 20);
+      }
+      batched.emplace_back(n, requests * n);
+      std::printf("(c) batched, %4d copies/request: %10.0f env steps/s (%8.0f requests/s)\n", n,
+                  requests * n, requests);
+      if (n == 256) {
+        std::printf("    floor at that reply size (%zu B): %.0f round trips/s (%.2f x)\n",
+                    reply_256, floor_256, over_floor_256);
+      }
+      client.close(h);
+    }
+
+    // A fresh server, so that memory kept from the phases above does not count.
+    svc::testing::ServerProcess fresh(binary, {"--log-level", "warn"});
+    svc::Client fresh_client(fresh.endpoint());
+    fresh_client.hello();
+    rss_before = rss_kib(fresh.pid());
+    const auto big = fresh_client.make(config, 4096, 7).handle;
+    fresh_client.reset(big);
+    fresh_client.step(big, random_actions(4096, state));
+    rss_4096 = rss_kib(fresh.pid());
+    std::printf("(d) server RSS: %.1f MiB idle, %.1f MiB with 4096 copies of 100x100\n",
+                rss_before / 1024.0, rss_4096 / 1024.0);
+    fresh_client.close(big);
+  }
+  svc::bench::HeadOfLine hol;
+  if (head_of_line) hol = svc::bench::measure_head_of_line(server.endpoint(), {});
+  std::printf("load average %s\n", load_average().c_str());
+
+  std::printf("{\"load_average\": \"%s\"", load_average().c_str());
+  if (throughput) {
+    std::printf(
+        ", \"floor_rtt_per_s\": %.0f, \"lockstep_steps_per_s\": %.0f, "
+        "\"lockstep_over_floor\": %.3f",
+        floor, lockstep, lockstep / floor);
+    for (const auto& [n, rate] : batched)
+      std::printf(", \"batched_steps_per_s_%d\": %.0f", n, rate);
+    std::printf(", \"floor_rtt_per_s_256_copy_reply\": %.0f, \"batched_256_over_floor\": %.3f",
+                floor_256, over_floor_256);
+    std::printf(", \"server_rss_mib_idle\": %.1f, \"server_rss_mib_4096_copies\": %.1f",
+                rss_before / 1024.0, rss_4096 / 1024.0);
+  }
+  if (head_of_line) {
+    print_latency_json("light_alone", hol.light_alone);
+    print_latency_json("light_beside_render", hol.render_loop.light);
+    print_latency_json("light_beside_4096", hol.big_steps.light);
+    std::printf(", \"render_loops_per_s_alone\": %.3f, \"render_loops_per_s_beside\": %.3f",
+                hol.render_loop.alone_per_s, hol.render_loop.beside_per_s);
+    std::printf(", \"steps_4096_per_s_alone\": %.0f, \"steps_4096_per_s_beside\": %.0f",
+                hol.big_steps.alone_per_s, hol.big_steps.beside_per_s);
+  }
+  std::printf("}\n");
   return 0;
 }
