@@ -11,6 +11,8 @@ add_library(svc_server_core STATIC
   src/worker_pool.cc
   src/handle_table.cc
   src/map_size_guard.cc
+  src/reply.cc
+  src/request_cost.cc
   src/server_core.cc
 )
 add_library(svc::server_core ALIAS svc_server_core)
@@ -20,7 +22,8 @@ target_link_libraries(svc_server_core
   PRIVATE svc_warnings)
 target_compile_definitions(svc_server_core PRIVATE SVC_VERSION="${PROJECT_VERSION}")
 
-add_executable(svc-server src/main.cc src/curve_auth.cc)
+add_executable(svc-server src/main.cc src/curve_auth.cc src/socket_loop.cc src/client_queues.cc
+                          src/request_workers.cc src/reply_message.cc)
 target_link_libraries(svc-server PRIVATE svc_server_core svc_curve cppzmq CLI11::CLI11 svc_warnings)
 install(TARGETS svc-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)
 

@@ -32,22 +32,24 @@ InfoColumns size_infos(int n, v1::Infos* infos) {
   return columns;
 }
 
-BatchColumns prepare_batch(const sim::VectorEnv& env, v1::Batch* out) {
+BatchColumns prepare_batch(const sim::VectorEnv& env, v1::Batch* out, bool observations) {
   const int n = env.size();
   out->set_num_copies(static_cast<std::uint32_t>(n));
   std::string* obs = out->mutable_observations();
   // Same size as last time for a warm handle: resize is then a no-op, not a fill.
-  obs->resize(static_cast<std::size_t>(n) * env.observation_size());
-  return {reinterpret_cast<std::uint8_t*>(obs->data()), sized(out->mutable_rewards(), n),
-          sized(out->mutable_terminated(), n), sized(out->mutable_truncated(), n),
-          size_infos(n, out->mutable_infos())};
+  obs->resize(observations ? static_cast<std::size_t>(n) * env.observation_size() : 0);
+  return {observations ? reinterpret_cast<std::uint8_t*>(obs->data()) : nullptr,
+          sized(out->mutable_rewards(), n), sized(out->mutable_terminated(), n),
+          sized(out->mutable_truncated(), n), size_infos(n, out->mutable_infos())};
 }
 
 void encode_range(const sim::VectorEnv& env, int begin, int end, const BatchColumns& out) {
   if (begin >= end) return;
   const std::size_t obs = env.observation_size();
-  std::memcpy(out.observations + begin * obs, env.observations().data() + begin * obs,
-              (end - begin) * obs);
+  if (out.observations) {
+    std::memcpy(out.observations + begin * obs, env.observations().data() + begin * obs,
+                (end - begin) * obs);
+  }
   std::memcpy(out.rewards + begin, env.rewards().data() + begin, (end - begin) * sizeof(float));
   const auto terminated = env.terminated();
   const auto truncated = env.truncated();
@@ -79,8 +81,8 @@ void encode_finals(const sim::VectorEnv& env, v1::Batch* out) {
   }
 }
 
-void encode_batch(const sim::VectorEnv& env, v1::Batch* out) {
-  const BatchColumns columns = prepare_batch(env, out);
+void encode_batch(const sim::VectorEnv& env, v1::Batch* out, bool observations) {
+  const BatchColumns columns = prepare_batch(env, out, observations);
   encode_range(env, 0, env.size(), columns);
   encode_finals(env, out);
 }

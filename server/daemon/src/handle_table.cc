@@ -1,6 +1,8 @@
 #include "svc/daemon/handle_table.h"
 
+#include <algorithm>
 #include <random>
+#include <utility>
 
 #include "svc/daemon/request_error.h"
 
@@ -14,16 +16,41 @@ HandleTable::HandleTable() {
   next_id_ = (epoch << 40) | 1;
 }
 
-Handle& HandleTable::add(Handle handle) {
-  handle.id = next_id_++;
-  if (next_id_ == 0) next_id_ = 1;
-  copies_total_ += static_cast<std::uint64_t>(handle.env->size());
-  cells_total_ += handle.cells;
-  const std::uint64_t id = handle.id;
-  return handles_.emplace(id, std::move(handle)).first->second;
+HandleTable::Reservation::Reservation(Reservation&& other) noexcept
+    : table_(std::exchange(other.table_, nullptr)), copies_(other.copies_), cells_(other.cells_) {}
+
+HandleTable::Reservation::~Reservation() {
+  if (table_) table_->release(copies_, cells_);
 }
 
-Handle& HandleTable::find(std::uint64_t id, std::string_view client) {
+HandleTable::Reservation HandleTable::reserve(
+    std::uint64_t copies, std::uint64_t cells,
+    const std::function<void(std::uint64_t, std::uint64_t)>& check) {
+  std::lock_guard lock(mutex_);
+  check(copies_total_, cells_total_);
+  copies_total_ += copies;
+  cells_total_ += cells;
+  return Reservation(this, copies, cells);
+}
+
+void HandleTable::release(std::uint64_t copies, std::uint64_t cells) {
+  std::lock_guard lock(mutex_);
+  copies_total_ -= copies;
+  cells_total_ -= cells;
+}
+
+std::shared_ptr<Handle> HandleTable::add(Handle handle, Reservation reservation) {
+  auto shared = std::make_shared<Handle>(std::move(handle));
+  std::lock_guard lock(mutex_);
+  shared->id = next_id_++;
+  if (next_id_ == 0) next_id_ = 1;
+  // The reservation's copies and cells are the handle's now.
+  reservation.table_ = nullptr;
+  handles_.emplace(shared->id, shared);
+  return shared;
+}
+
+HandleTable::Map::iterator HandleTable::find(std::uint64_t id, std::string_view client) {
   auto it = handles_.find(id);
   if (it == handles_.end()) {
     throw RequestError(v1::Error::NOT_FOUND, "handle",
@@ -31,43 +58,75 @@ Handle& HandleTable::find(std::uint64_t id, std::string_view client) {
                            " is not open on this server (closed, reaped after idling, or made "
                            "by an earlier server process); make a new one");
   }
-  if (it->second.owner != client) {
+  if (it->second->owner != client) {
     throw RequestError(v1::Error::PERMISSION_DENIED, "handle",
                        "handle " + std::to_string(id) + " belongs to another client");
   }
+  return it;
+}
+
+std::shared_ptr<Handle> HandleTable::use(std::uint64_t id, std::string_view client,
+                                         Clock::time_point now) {
+  std::lock_guard lock(mutex_);
+  const auto it = find(id, client);
+  it->second->last_used = now;
   return it->second;
 }
 
-Handle& HandleTable::use(std::uint64_t id, std::string_view client, Clock::time_point now) {
-  Handle& h = find(id, client);
-  h.last_used = now;
-  return h;
+std::shared_ptr<const Handle> HandleTable::find_own(std::uint64_t id,
+                                                    std::string_view client) const {
+  std::lock_guard lock(mutex_);
+  const auto it = handles_.find(id);
+  if (it == handles_.end() || it->second->owner != client) return nullptr;
+  return it->second;
 }
 
-ClosedHandle HandleTable::erase(std::unordered_map<std::uint64_t, Handle>::iterator it,
-                                Clock::time_point now) {
-  Handle& h = it->second;
-  ClosedHandle closed{h.id, std::move(h.owner), h.env->size(),
-                      std::chrono::duration<double>(now - h.last_used).count()};
-  copies_total_ -= static_cast<std::uint64_t>(h.env->size());
-  cells_total_ -= h.cells;
+void HandleTable::touch(Handle& handle, Clock::time_point when) {
+  std::lock_guard lock(mutex_);
+  handle.last_used = std::max(handle.last_used, when);
+}
+
+ClosedHandle HandleTable::erase(Map::iterator it, Clock::time_point now) {
+  std::shared_ptr<Handle> h = std::move(it->second);
   handles_.erase(it);
-  return closed;
+  const int copies = h->env->size();
+  copies_total_ -= static_cast<std::uint64_t>(copies);
+  cells_total_ -= h->cells;
+  const double idle_s = std::chrono::duration<double>(now - h->last_used).count();
+  return ClosedHandle{h->id, h->owner, copies, idle_s, std::move(h)};
 }
 
 ClosedHandle HandleTable::close(std::uint64_t id, std::string_view client) {
-  find(id, client);
-  return erase(handles_.find(id), Clock::now());
+  std::lock_guard lock(mutex_);
+  return erase(find(id, client), Clock::now());
 }
 
 std::vector<ClosedHandle> HandleTable::reap(Clock::time_point now, Clock::duration timeout) {
+  std::lock_guard lock(mutex_);
   std::vector<ClosedHandle> reaped;
   for (auto it = handles_.begin(); it != handles_.end();) {
     auto next = std::next(it);
-    if (now - it->second.last_used > timeout) reaped.push_back(erase(it, now));
+    // Besides the table, only a request in progress holds a handle: that one is not idle.
+    const bool in_use = it->second.use_count() > 1;
+    if (!in_use && now - it->second->last_used > timeout) reaped.push_back(erase(it, now));
     it = next;
   }
   return reaped;
+}
+
+std::size_t HandleTable::size() const {
+  std::lock_guard lock(mutex_);
+  return handles_.size();
+}
+
+std::uint64_t HandleTable::copies_total() const {
+  std::lock_guard lock(mutex_);
+  return copies_total_;
+}
+
+std::uint64_t HandleTable::cells_total() const {
+  std::lock_guard lock(mutex_);
+  return cells_total_;
 }
 
 }  // namespace svc::daemon

@@ -1,6 +1,7 @@
 // svc-server: serves the simulator over ZeroMQ (ROUTER) with protocol v1.
 #include <google/protobuf/stubs/logging.h>
 #include <malloc.h>
+#include <pthread.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -12,12 +13,12 @@
 #include <memory>
 #include <string>
 #include <thread>
-#include <vector>
 #include <zmq.hpp>
 
 #include "svc/curve/keys.h"
 #include "svc/daemon/curve_auth.h"
 #include "svc/daemon/server_core.h"
+#include "svc/daemon/socket_loop.h"
 
 namespace {
 
@@ -45,38 +46,6 @@ void write_endpoint_file(const std::string& path, const std::string& endpoint) {
     out << endpoint << "\n";
   }
   std::filesystem::rename(tmp, path);
-}
-
-// One request as the ROUTER hands it over: [routing id][payload] from a DEALER, or
-// [routing id][empty][payload] from a REQ socket. The reply mirrors the envelope.
-struct Incoming {
-  std::vector<zmq::message_t> frames;
-  bool has_delimiter() const { return frames.size() >= 3 && frames[1].size() == 0; }
-};
-
-// Waits for the next message at most the socket's ZMQ_RCVTIMEO (a blocking receive: one wait,
-// no poll before it); false when none came.
-bool receive(zmq::socket_t& socket, Incoming& in) {
-  in.frames.clear();
-  for (;;) {
-    zmq::message_t frame;
-    if (!socket.recv(frame)) return !in.frames.empty();
-    const bool more = frame.more();
-    in.frames.push_back(std::move(frame));
-    if (!more) return true;
-  }
-}
-
-void reply(zmq::socket_t& socket, Incoming& in, const svc::v1::Response& response) {
-  const std::size_t size = response.ByteSizeLong();
-  zmq::message_t payload(size);
-  response.SerializeWithCachedSizesToArray(static_cast<std::uint8_t*>(payload.data()));
-  // A client that went away or stopped reading loses its reply; the server never blocks on it.
-  socket.send(in.frames[0], zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-  if (in.has_delimiter()) {
-    socket.send(zmq::message_t(), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-  }
-  socket.send(payload, zmq::send_flags::dontwait);
 }
 
 }  // namespace
@@ -114,7 +83,9 @@ int main(int argc, char** argv) {
   app.add_option("--idle-timeout", limits.idle_timeout_s,
                  "seconds after which an unused handle is closed (0: never)")
       ->capture_default_str();
-  app.add_option("--threads", threads, "threads stepping large batches, counting the main one")
+  app.add_option("--threads", threads,
+                 "threads stepping large batches (counting the one serving the request) and "
+                 "threads serving slow requests (make, reset, render, close, big steps)")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   app.add_option("--endpoint-file", endpoint_file,
@@ -157,15 +128,25 @@ int main(int argc, char** argv) {
   // A step reply of many copies is hundreds of KiB; by default glibc hands such a buffer back
   // to the kernel when it is freed and page-faults it in again on the next step, which costs
   // more than the step itself. Keep freed memory for reuse instead; it goes back to the
-  // system when copies are closed or reaped (malloc_trim below).
+  // system when copies are closed or reaped (RequestWorkers trims the heap).
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // Every thread started from here on (ZeroMQ's, the ZAP handler, steppers, workers) keeps
+  // SIGINT and SIGTERM blocked, so they interrupt the socket thread, which is the one that
+  // stops the server.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   try {
-    zmq::context_t context(1);
+    // Two I/O threads: a client receiving megabytes of batch does not hold up the small
+    // messages of another on the same thread.
+    zmq::context_t context(2);
     // Before the socket: the ZAP handler must be there for its first handshake, and it must
     // outlive the socket.
     std::unique_ptr<svc::daemon::CurveAuth> curve;
@@ -188,6 +169,8 @@ int main(int argc, char** argv) {
     const std::string endpoint = router.get(zmq::sockopt::last_endpoint);
 
     svc::daemon::ServerCore core(limits, threads, log);
+    svc::daemon::SocketLoop loop(router, core, threads, log);
+    pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
     log->info(
         "svc-server {} serving protocol v{} on {} ({} threads); limits: {} copies total, {} per "
         "handle, grid side {}, {} cells total, message {} bytes, idle timeout {} s",
@@ -197,45 +180,7 @@ int main(int argc, char** argv) {
         limits.idle_timeout_s);
     if (!endpoint_file.empty()) write_endpoint_file(endpoint_file, endpoint);
 
-    // Reaping is checked often enough that a handle outlives its timeout by at most ~10 %.
-    const auto reap_every = std::chrono::milliseconds(
-        std::clamp<std::int64_t>(std::int64_t{limits.idle_timeout_s} * 100, 100, 1000));
-    auto next_reap = svc::daemon::Clock::now() + reap_every;
-    Incoming in;
-    std::uint64_t copies_before_trim = 0;
-    router.set(zmq::sockopt::rcvtimeo, static_cast<int>(reap_every.count()));
-    while (!g_stop_signal) {
-      try {
-        // A bounded burst, so reaping, trimming and signals are still looked at under load.
-        for (int burst = 0; burst < 256 && !g_stop_signal &&
-                            svc::daemon::Clock::now() < next_reap && receive(router, in);
-             ++burst) {
-          if (in.frames.size() < 2) continue;  // no payload: nothing to answer
-          const std::size_t payload_frames = in.frames.size() - (in.has_delimiter() ? 2 : 1);
-          const zmq::message_t& client = in.frames[0];
-          const std::string_view client_id(static_cast<const char*>(client.data()), client.size());
-          if (payload_frames != 1) {
-            reply(router, in,
-                  core.refuse(client_id, svc::v1::Error::INVALID_ARGUMENT,
-                              "expected one Request per message, got " +
-                                  std::to_string(payload_frames) + " frames"));
-            continue;
-          }
-          const zmq::message_t& payload = in.frames.back();
-          reply(router, in,
-                core.serve(client_id, {static_cast<const char*>(payload.data()), payload.size()}));
-        }
-      } catch (const zmq::error_t& e) {
-        if (e.num() != EINTR) throw;
-      }
-      const auto now = svc::daemon::Clock::now();
-      if (now >= next_reap) {
-        core.reap_idle(now);
-        next_reap = now + reap_every;
-      }
-      if (core.handles().copies_total() < copies_before_trim) malloc_trim(0);
-      copies_before_trim = core.handles().copies_total();
-    }
+    loop.run(g_stop_signal);
     log->info("signal {} received: stopping after {} requests ({} refused), {} handles open",
               static_cast<int>(g_stop_signal), core.requests_served(), core.requests_refused(),
               core.handles().size());

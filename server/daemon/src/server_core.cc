@@ -1,7 +1,10 @@
 #include "svc/daemon/server_core.h"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/wire_format_lite.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <climits>
 #include <new>
 #include <optional>
@@ -10,6 +13,7 @@
 #include "svc/daemon/batch_encoder.h"
 #include "svc/daemon/env_config.h"
 #include "svc/daemon/map_size_guard.h"
+#include "svc/daemon/request_cost.h"
 #include "svc/daemon/request_error.h"
 #include "svc/sim/error.h"
 #include "svc/sim/map.h"
@@ -24,22 +28,6 @@ namespace {
 
 // Below this many copies per thread, waking a worker costs more than it saves.
 constexpr int kCopiesPerPart = 64;
-
-std::string client_tag(std::string_view client) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string tag;
-  for (std::size_t i = 0; i < client.size() && i < 4; ++i) {
-    const auto b = static_cast<unsigned char>(client[i]);
-    tag += kHex[b >> 4];
-    tag += kHex[b & 15];
-  }
-  return tag.empty() ? "-" : tag;
-}
-
-std::string_view kind_name(const v1::Request& request) {
-  const auto* field = v1::Request::descriptor()->FindFieldByNumber(request.payload_case());
-  return field ? std::string_view(field->name()) : std::string_view("unknown");
-}
 
 v1::Error::Code code_of(sim::Error::Kind kind) {
   switch (kind) {
@@ -57,9 +45,8 @@ void refuse_if(bool refused, const std::string& field, const std::string& messag
   if (refused) throw RequestError(v1::Error::RESOURCE_EXHAUSTED, field, message);
 }
 
-// Copies, sides and cells of a make against the limits and what other handles already use.
-void check_make_limits(const Limits& limits, const HandleTable& handles, std::uint64_t copies,
-                       int height, int width) {
+// Sides and copies of a make against the limits on one handle.
+void check_make_limits(const Limits& limits, std::uint64_t copies, int height, int width) {
   refuse_if(static_cast<std::uint32_t>(height) > limits.max_grid_side, "config.height",
             "height " + std::to_string(height) + " is over this server's limit of " +
                 std::to_string(limits.max_grid_side) + " cells");
@@ -69,16 +56,19 @@ void check_make_limits(const Limits& limits, const HandleTable& handles, std::ui
   refuse_if(copies > limits.max_copies_per_handle, "num_copies",
             std::to_string(copies) + " copies asked, this server allows at most " +
                 std::to_string(limits.max_copies_per_handle) + " per handle");
-  refuse_if(handles.copies_total() + copies > limits.max_copies_total, "num_copies",
-            std::to_string(copies) + " copies asked, but " +
-                std::to_string(handles.copies_total()) + " of the server's " +
-                std::to_string(limits.max_copies_total) +
+}
+
+// Copies and cells of a make against what all handles already use.
+void check_totals(const Limits& limits, std::uint64_t copies_in_use, std::uint64_t cells_in_use,
+                  std::uint64_t copies, std::uint64_t cells, int height, int width) {
+  refuse_if(copies_in_use + copies > limits.max_copies_total, "num_copies",
+            std::to_string(copies) + " copies asked, but " + std::to_string(copies_in_use) +
+                " of the server's " + std::to_string(limits.max_copies_total) +
                 " are in use; close handles or ask for fewer");
-  const std::uint64_t cells = copies * static_cast<std::uint64_t>(height) * width;
-  refuse_if(handles.cells_total() + cells > limits.max_cells_total, "num_copies",
+  refuse_if(cells_in_use + cells > limits.max_cells_total, "num_copies",
             std::to_string(copies) + " copies of " + std::to_string(height) + "x" +
                 std::to_string(width) + " need " + std::to_string(cells) + " cells, but " +
-                std::to_string(handles.cells_total()) + " of the server's " +
+                std::to_string(cells_in_use) + " of the server's " +
                 std::to_string(limits.max_cells_total) + " are in use");
 }
 
@@ -88,103 +78,167 @@ std::string_view server_version() {
   return SVC_VERSION;
 }
 
+std::string client_tag(std::string_view client) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string tag;
+  for (std::size_t i = 0; i < client.size() && i < 4; ++i) {
+    const auto b = static_cast<unsigned char>(client[i]);
+    tag += kHex[b >> 4];
+    tag += kHex[b & 15];
+  }
+  return tag.empty() ? "-" : tag;
+}
+
+std::string_view kind_name(const v1::Request& request) {
+  if (request.payload_case() == v1::Request::PAYLOAD_NOT_SET) return "unknown";
+  const auto* field = v1::Request::descriptor()->FindFieldByNumber(request.payload_case());
+  return field ? std::string_view(field->name()) : std::string_view("unknown");
+}
+
 ServerCore::ServerCore(Limits limits, int threads, std::shared_ptr<spdlog::logger> logger)
     : limits_(limits),
       pool_(threads),
-      log_(logger ? std::move(logger) : std::make_shared<spdlog::logger>("svc-null")),
-      step_result_(std::make_unique<v1::StepResponse>()) {}
+      log_(logger ? std::move(logger) : std::make_shared<spdlog::logger>("svc-null")) {}
 
-ServerCore::~ServerCore() {
-  reclaim_lent_messages();
+bool ServerCore::parse(std::string_view bytes, v1::Request& request) {
+  if (bytes.size() > static_cast<std::size_t>(INT_MAX) ||
+      !request.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    request.Clear();
+    return false;
+  }
+  return true;
 }
 
-void ServerCore::reclaim_lent_messages() {
-  if (!step_result_ && response_.has_step()) step_result_.reset(response_.release_step());
+std::string ServerCore::unreadable(std::size_t bytes) {
+  return "the message (" + std::to_string(bytes) +
+         " bytes) is not a serialized svc.v1.Request (or one of its strings is not UTF-8); "
+         "send one Request per ZeroMQ message";
 }
 
-const v1::Response& ServerCore::serve(std::string_view client, std::string_view request,
-                                      Clock::time_point now) {
-  reclaim_lent_messages();
-  response_.Clear();
+void ServerCore::serve(std::string_view client, const v1::Request& request, Reply& reply,
+                       Clock::time_point now) {
+  const Clock::time_point started = Clock::now();
+  reply.clear();
   ++requests_;
-  if (request.size() > static_cast<std::size_t>(INT_MAX) ||
-      !request_.ParseFromArray(request.data(), static_cast<int>(request.size()))) {
-    request_.Clear();
-    fail(client, v1::Error::INVALID_ARGUMENT, "",
-         "the message (" + std::to_string(request.size()) +
-             " bytes) is not a serialized svc.v1.Request (or one of its strings is not UTF-8); "
-             "send one Request per ZeroMQ message");
-    return response_;
-  }
-  response_.set_request_id(request_.request_id());
+  reply.mutable_response().set_request_id(request.request_id());
+  const auto failed = [&](v1::Error::Code code, const std::string& field,
+                          const std::string& message) {
+    fail(client, kind_name(request), request.request_id(), code, field, message, reply);
+  };
   try {
-    dispatch(client, now);
+    const std::shared_ptr<Handle> used = dispatch(client, request, reply, now);
+    if (used) handles_.touch(*used, now + (Clock::now() - started));
   } catch (const RequestError& e) {
-    fail(client, e.code(), e.field(), e.what());
+    failed(e.code(), e.field(), e.what());
   } catch (const sim::MapError& e) {
-    fail(client, v1::Error::INVALID_ARGUMENT, "config.map_data", e.what());
+    failed(v1::Error::INVALID_ARGUMENT, "config.map_data", e.what());
   } catch (const sim::ConfigError& e) {
-    fail(client, v1::Error::INVALID_ARGUMENT, "config." + e.field(), e.what());
+    failed(v1::Error::INVALID_ARGUMENT, "config." + e.field(), e.what());
   } catch (const sim::Error& e) {
-    fail(client, code_of(e.kind()), e.field(), e.what());
+    failed(code_of(e.kind()), e.field(), e.what());
   } catch (const std::bad_alloc&) {
-    fail(client, v1::Error::RESOURCE_EXHAUSTED, "",
-         "the server ran out of memory serving this request; ask for fewer or smaller copies");
+    failed(v1::Error::RESOURCE_EXHAUSTED, "",
+           "the server ran out of memory serving this request; ask for fewer or smaller copies");
   } catch (const std::exception& e) {
-    fail(client, v1::Error::INTERNAL, "", std::string("internal error: ") + e.what());
+    failed(v1::Error::INTERNAL, "", std::string("internal error: ") + e.what());
   }
-  return response_;
 }
 
 std::string ServerCore::handle(std::string_view client, std::string_view request,
                                Clock::time_point now) {
-  return serve(client, request, now).SerializeAsString();
+  if (parse(request, request_)) {
+    serve(client, request_, reply_, now);
+  } else {
+    refuse(client, v1::Error::INVALID_ARGUMENT, unreadable(request.size()), reply_);
+  }
+  std::string bytes = reply_.serialize();
+  reply_.clear();  // lets the handle go, as the socket loop does once a reply is sent
+  return bytes;
 }
 
-const v1::Response& ServerCore::refuse(std::string_view client, v1::Error::Code code,
-                                       const std::string& message) {
-  reclaim_lent_messages();
-  response_.Clear();
-  request_.Clear();
+void ServerCore::refuse(std::string_view client, v1::Error::Code code, const std::string& message,
+                        Reply& reply, std::uint64_t request_id) {
   ++requests_;
-  fail(client, code, "", message);
-  return response_;
+  fail(client, "unknown", request_id, code, "", message, reply);
 }
 
-void ServerCore::fail(std::string_view client, v1::Error::Code code, const std::string& field,
-                      const std::string& message) {
-  reclaim_lent_messages();
+std::uint64_t ServerCore::request_id_of(std::string_view bytes) {
+  google::protobuf::io::CodedInputStream input(
+      reinterpret_cast<const std::uint8_t*>(bytes.data()),
+      static_cast<int>(std::min<std::size_t>(bytes.size(), INT_MAX)));
+  using WireFormatLite = google::protobuf::internal::WireFormatLite;
+  for (std::uint32_t tag = input.ReadTag(); tag != 0; tag = input.ReadTag()) {
+    if (tag == WireFormatLite::MakeTag(v1::Request::kRequestIdFieldNumber,
+                                       WireFormatLite::WIRETYPE_VARINT)) {
+      std::uint64_t id = 0;
+      return input.ReadVarint64(&id) ? id : 0;
+    }
+    if (!WireFormatLite::SkipField(&input, tag)) break;
+  }
+  return 0;
+}
+
+std::uint64_t ServerCore::cost_ns(std::string_view client, const v1::Request& request) const {
+  std::uint64_t id = 0;
+  switch (request.payload_case()) {
+    case v1::Request::kReset:
+      id = request.reset().handle();
+      break;
+    case v1::Request::kStep:
+      id = request.step().handle();
+      break;
+    case v1::Request::kRender:
+      id = request.render().handle();
+      break;
+    case v1::Request::kClose:
+      id = request.close().handle();
+      break;
+    default:
+      break;
+  }
+  const std::shared_ptr<const Handle> handle = id ? handles_.find_own(id, client) : nullptr;
+  return request_cost_ns(request, handle.get());
+}
+
+void ServerCore::fail(std::string_view client, std::string_view kind, std::uint64_t request_id,
+                      v1::Error::Code code, const std::string& field, const std::string& message,
+                      Reply& reply) {
+  reply.clear();
   ++refused_;
-  v1::Error* error = response_.mutable_error();
+  reply.mutable_response().set_request_id(request_id);
+  v1::Error* error = reply.mutable_response().mutable_error();
   error->set_code(code);
   error->set_field(field);
   error->set_message(message);
-  log_->warn("refused {} from {}: {} {}{}{}", kind_name(request_), client_tag(client),
-             v1::Error::Code_Name(code), message, field.empty() ? "" : " [",
-             field.empty() ? "" : field + "]");
+  log_->warn("refused {} from {}: {} {}{}{}", kind, client_tag(client), v1::Error::Code_Name(code),
+             message, field.empty() ? "" : " [", field.empty() ? "" : field + "]");
 }
 
-void ServerCore::dispatch(std::string_view client, Clock::time_point now) {
-  switch (request_.payload_case()) {
+std::shared_ptr<Handle> ServerCore::dispatch(std::string_view client, const v1::Request& request,
+                                             Reply& reply, Clock::time_point now) {
+  switch (request.payload_case()) {
     case v1::Request::kHello:
-      return hello(client, request_.hello());
+      hello(client, request.hello(), reply);
+      return nullptr;
     case v1::Request::kMake:
-      return make(client, request_.make(), now);
+      make(client, request.make(), reply, now);
+      return nullptr;
     case v1::Request::kReset:
-      return reset(client, request_.reset(), now);
+      return reset(client, request.reset(), reply, now);
     case v1::Request::kStep:
-      return step(client, request_.step(), now);
+      return step(client, request.step(), reply, now);
     case v1::Request::kRender:
-      return render(client, request_.render(), now);
+      return render(client, request.render(), reply, now);
     case v1::Request::kClose:
-      return close(client, request_.close());
+      close(client, request.close(), reply);
+      return nullptr;
     case v1::Request::kPing:
-      response_.mutable_ping()->set_payload(request_.ping().payload());
-      return;
+      reply.mutable_response().mutable_ping()->set_payload(request.ping().payload());
+      return nullptr;
     case v1::Request::PAYLOAD_NOT_SET:
       break;
   }
-  if (!request_.GetReflection()->GetUnknownFields(request_).empty()) {
+  if (!request.GetReflection()->GetUnknownFields(request).empty()) {
     throw RequestError(v1::Error::UNIMPLEMENTED, "payload",
                        "this server (svc " + std::string(server_version()) +
                            ") does not know the request kind sent; upgrade the server");
@@ -194,7 +248,7 @@ void ServerCore::dispatch(std::string_view client, Clock::time_point now) {
                      "render, close, ping");
 }
 
-void ServerCore::hello(std::string_view client, const v1::HelloRequest& req) {
+void ServerCore::hello(std::string_view client, const v1::HelloRequest& req, Reply& reply) {
   constexpr auto kVersion = static_cast<std::uint32_t>(v1::PROTOCOL_VERSION_CURRENT);
   if (req.protocol_version() != kVersion) {
     throw RequestError(
@@ -203,14 +257,15 @@ void ServerCore::hello(std::string_view client, const v1::HelloRequest& req) {
             ", this server (svc " + std::string(server_version()) + ") speaks protocol version " +
             std::to_string(kVersion) + "; use a client and server built from the same svc.proto");
   }
-  v1::HelloResponse* out = response_.mutable_hello();
+  v1::HelloResponse* out = reply.mutable_response().mutable_hello();
   out->set_protocol_version(kVersion);
   out->set_server_version(std::string(server_version()));
   limits_.to_proto(out->mutable_limits());
   log_->debug("hello from {} ({})", client_tag(client), req.client_name());
 }
 
-void ServerCore::make(std::string_view client, const v1::MakeRequest& req, Clock::time_point now) {
+void ServerCore::make(std::string_view client, const v1::MakeRequest& req, Reply& reply,
+                      Clock::time_point now) {
   sim::Config config = to_sim_config(req.config());
   const sim::Autoreset autoreset = to_sim_autoreset(req.autoreset());
   const std::uint64_t copies = req.num_copies() == 0 ? 1 : req.num_copies();
@@ -224,28 +279,35 @@ void ServerCore::make(std::string_view client, const v1::MakeRequest& req, Clock
     height = map.height;
     width = map.width;
   }
-  check_make_limits(limits_, handles_, copies, height, width);
+  const std::uint64_t cells = copies * static_cast<std::uint64_t>(height) * width;
+  check_make_limits(limits_, copies, height, width);
+  // Counted now, built outside the table's lock.
+  HandleTable::Reservation room =
+      handles_.reserve(copies, cells, [&](std::uint64_t copies_in_use, std::uint64_t cells_in_use) {
+        check_totals(limits_, copies_in_use, cells_in_use, copies, cells, height, width);
+      });
 
   Handle handle;
   handle.owner = std::string(client);
   handle.env =
       std::make_unique<sim::VectorEnv>(config, static_cast<int>(copies), req.seed(), autoreset);
-  handle.cells = copies * static_cast<std::uint64_t>(height) * width;
+  handle.cells = cells;
   handle.last_used = now;
   fill_spec(*handle.env, height, width, &handle.spec);
-  const Handle& made = handles_.add(std::move(handle));
+  const std::shared_ptr<Handle> made = handles_.add(std::move(handle), std::move(room));
 
-  v1::MakeResponse* out = response_.mutable_make();
-  out->set_handle(made.id);
-  *out->mutable_spec() = made.spec;
+  v1::MakeResponse* out = reply.mutable_response().mutable_make();
+  out->set_handle(made->id);
+  *out->mutable_spec() = made->spec;
   log_->info("make handle {} for {}: {} x {}x{} {}, seed {}, autoreset {} ({} handles, {} copies)",
-             made.id, client_tag(client), copies, height, width, sim::to_string(config.generator),
+             made->id, client_tag(client), copies, height, width, sim::to_string(config.generator),
              req.seed(), sim::to_string(autoreset), handles_.size(), handles_.copies_total());
 }
 
-void ServerCore::reset(std::string_view client, const v1::ResetRequest& req,
-                       Clock::time_point now) {
-  Handle& handle = handles_.use(req.handle(), client, now);
+std::shared_ptr<Handle> ServerCore::reset(std::string_view client, const v1::ResetRequest& req,
+                                          Reply& reply, Clock::time_point now) {
+  std::shared_ptr<Handle> handle = handles_.use(req.handle(), client, now);
+  sim::VectorEnv& env = *handle->env;
   std::vector<int> copies;
   copies.reserve(req.copies_size());
   for (std::uint32_t c : req.copies()) {
@@ -253,28 +315,34 @@ void ServerCore::reset(std::string_view client, const v1::ResetRequest& req,
   }
   std::optional<std::uint64_t> seed;
   if (req.has_seed()) seed = req.seed();
-  handle.env->reset(seed, copies);
-  encode_batch(*handle.env, response_.mutable_reset()->mutable_batch());
+  env.reset(seed, copies);
+  encode_batch(env, reply.start_batch(v1::Response::kReset), /*observations=*/false);
+  reply.set_observations(handle, env.observations());
+  return handle;
 }
 
-void ServerCore::step(std::string_view client, const v1::StepRequest& req, Clock::time_point now) {
-  sim::VectorEnv& env = *handles_.use(req.handle(), client, now).env;
+std::shared_ptr<Handle> ServerCore::step(std::string_view client, const v1::StepRequest& req,
+                                         Reply& reply, Clock::time_point now) {
+  std::shared_ptr<Handle> handle = handles_.use(req.handle(), client, now);
+  sim::VectorEnv& env = *handle->env;
   const std::span<const std::uint8_t> actions(
       reinterpret_cast<const std::uint8_t*>(req.actions().data()), req.actions().size());
   env.check_actions(actions);
-  v1::Batch* batch = step_result_->mutable_batch();
-  const BatchColumns columns = prepare_batch(env, batch);
+  v1::Batch* batch = reply.start_batch(v1::Response::kStep);
+  const BatchColumns columns = prepare_batch(env, batch, /*observations=*/false);
   pool_.parallel_for(env.size(), env.size() / kCopiesPerPart, [&](int begin, int end) {
     env.step_range(actions, begin, end);
     encode_range(env, begin, end, columns);
   });
   encode_finals(env, batch);
-  response_.set_allocated_step(step_result_.release());
+  reply.set_observations(handle, env.observations());
+  return handle;
 }
 
-void ServerCore::render(std::string_view client, const v1::RenderRequest& req,
-                        Clock::time_point now) {
-  const sim::VectorEnv& env = *handles_.use(req.handle(), client, now).env;
+std::shared_ptr<Handle> ServerCore::render(std::string_view client, const v1::RenderRequest& req,
+                                           Reply& reply, Clock::time_point now) {
+  std::shared_ptr<Handle> handle = handles_.use(req.handle(), client, now);
+  const sim::VectorEnv& env = *handle->env;
   if (req.copy() >= static_cast<std::uint32_t>(env.size())) {
     throw RequestError(v1::Error::NOT_FOUND, "copy",
                        "copy " + std::to_string(req.copy()) + " does not exist: the handle has " +
@@ -296,7 +364,7 @@ void ServerCore::render(std::string_view client, const v1::RenderRequest& req,
                 std::to_string(limits_.max_render_bytes) +
                 "; make the handle with a smaller cell_px");
   const sim::Image image = sim::render(env.config(), world, copy.explored());
-  v1::RenderResponse* out = response_.mutable_render();
+  v1::RenderResponse* out = reply.mutable_response().mutable_render();
   out->set_height(static_cast<std::uint32_t>(image.height));
   out->set_width(static_cast<std::uint32_t>(image.width));
   out->set_channels(3);
@@ -306,11 +374,13 @@ void ServerCore::render(std::string_view client, const v1::RenderRequest& req,
   } else {
     out->set_data(image.rgb.data(), image.rgb.size());
   }
+  return handle;
 }
 
-void ServerCore::close(std::string_view client, const v1::CloseRequest& req) {
+void ServerCore::close(std::string_view client, const v1::CloseRequest& req, Reply& reply) {
+  // Its copies are freed when `closed` goes, on this thread and outside the table's lock.
   const ClosedHandle closed = handles_.close(req.handle(), client);
-  response_.mutable_close();
+  reply.mutable_response().mutable_close();
   log_->info("close handle {} for {}: {} copies ({} handles, {} copies left)", closed.id,
              client_tag(client), closed.copies, handles_.size(), handles_.copies_total());
 }

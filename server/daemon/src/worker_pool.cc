@@ -51,6 +51,12 @@ void WorkerPool::parallel_for(int n, int parts, const std::function<void(int, in
     return;
   }
   std::unique_lock lock(mutex_);
+  if (task_) {
+    // Another request's batch has the pool: this one runs on its own thread rather than wait.
+    lock.unlock();
+    fn(0, n);
+    return;
+  }
   task_ = &fn;
   task_n_ = n;
   task_parts_ = std::min(parts, n);

@@ -11,50 +11,15 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "raw_dealer.h"
 #include "svc/client/client.h"
 
 namespace {
 
 namespace v1 = svc::v1;
+using svc::testing::RawDealer;
 using svc::testing::ServerProcess;
 using namespace std::chrono_literals;
-
-// A raw DEALER: sends any frames, returns the reply frames (or none by the deadline).
-struct RawDealer {
-  explicit RawDealer(const std::string& endpoint, zmq::socket_type type = zmq::socket_type::dealer)
-      : socket(context, type) {
-    socket.set(zmq::sockopt::linger, 0);
-    socket.connect(endpoint);
-  }
-  void send(const std::vector<std::string>& frames) {
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      socket.send(zmq::buffer(frames[i]),
-                  i + 1 < frames.size() ? zmq::send_flags::sndmore : zmq::send_flags::none);
-    }
-  }
-  std::vector<std::string> receive(std::chrono::milliseconds within = 20s) {
-    std::vector<std::string> frames;
-    zmq::pollitem_t items[] = {{socket.handle(), 0, ZMQ_POLLIN, 0}};
-    zmq::poll(items, 1, within);
-    if (!(items[0].revents & ZMQ_POLLIN)) return frames;
-    zmq::message_t m;
-    do {
-      if (!socket.recv(m, zmq::recv_flags::dontwait)) break;
-      frames.push_back(m.to_string());
-    } while (m.more());
-    return frames;
-  }
-  v1::Response round_trip(const v1::Request& r) {
-    send({r.SerializeAsString()});
-    const auto frames = receive();
-    v1::Response response;
-    REQUIRE(frames.size() == 1);
-    REQUIRE(response.ParseFromString(frames[0]));
-    return response;
-  }
-  zmq::context_t context{1};
-  zmq::socket_t socket;
-};
 
 v1::Request ping(std::uint64_t id) {
   v1::Request r;

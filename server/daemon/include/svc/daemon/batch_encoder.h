@@ -25,14 +25,15 @@ struct InfoColumns {
 InfoColumns size_infos(int n, v1::Infos* infos);
 
 struct BatchColumns {
-  std::uint8_t* observations;
+  std::uint8_t* observations;  // nullptr: the observations are not copied into the Batch
   float* rewards;
   bool *terminated, *truncated;
   InfoColumns infos;
 };
 
-// Sizes every per-copy field of `out` to env.size() entries.
-BatchColumns prepare_batch(const sim::VectorEnv& env, v1::Batch* out);
+// Sizes every per-copy field of `out` to env.size() entries. Without `observations` the
+// Batch's observations stay empty: a Reply writes them from the simulator's buffer instead.
+BatchColumns prepare_batch(const sim::VectorEnv& env, v1::Batch* out, bool observations = true);
 
 // Copies results [begin, end) of `env` into the columns of a prepared Batch.
 void encode_range(const sim::VectorEnv& env, int begin, int end, const BatchColumns& out);
@@ -41,6 +42,6 @@ void encode_range(const sim::VectorEnv& env, int begin, int end, const BatchColu
 void encode_finals(const sim::VectorEnv& env, v1::Batch* out);
 
 // prepare + encode everything + finals, on the calling thread.
-void encode_batch(const sim::VectorEnv& env, v1::Batch* out);
+void encode_batch(const sim::VectorEnv& env, v1::Batch* out, bool observations = true);
 
 }  // namespace svc::daemon

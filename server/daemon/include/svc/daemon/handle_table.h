@@ -1,10 +1,15 @@
 // The handles a server holds: each one a VectorEnv owned by the client (ZeroMQ routing id)
 // that made it, with the spec it was made with and when it was last used, for idle reaping.
+// Several threads serve at once, so the table is locked, briefly: building, stepping and
+// freeing a handle's copies happen outside the lock, and a request in progress holds its
+// handle (shared_ptr) even if a reap takes it out of the table meanwhile.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -22,46 +27,81 @@ struct Handle {
   std::string owner;  // the routing id of the client that made it
   std::unique_ptr<sim::VectorEnv> env;
   v1::EnvSpec spec;
-  std::uint64_t cells = 0;  // copies x height x width, counted against Limits::max_cells_total
-  Clock::time_point last_used;
+  std::uint64_t cells = 0;      // copies x height x width, counted against Limits::max_cells_total
+  Clock::time_point last_used;  // guarded by the table's lock
 };
 
-// What is left of a handle once it is gone, for the log.
+// What is left of a handle once it is out of the table, for the log. It holds the last
+// reference (unless a request still uses the handle), so that the copies are freed where it
+// is dropped, outside the table's lock.
 struct ClosedHandle {
   std::uint64_t id;
   std::string owner;
   int copies;
   double idle_s;
+  std::shared_ptr<Handle> handle;
 };
 
 class HandleTable {
  public:
   HandleTable();
 
-  // Takes the handle, gives it a fresh id (never 0, never reused by this process, and
-  // unlikely to be one an earlier server process gave out) and returns it.
-  Handle& add(Handle handle);
+  // Room for copies and cells, counted before the handle is built, so that two makes served
+  // at once cannot both pass a limit only one of them fits under. Given back when dropped
+  // unless add() took it.
+  class Reservation {
+   public:
+    Reservation(Reservation&& other) noexcept;
+    Reservation& operator=(Reservation&&) = delete;
+    ~Reservation();
+
+   private:
+    friend class HandleTable;
+    Reservation(HandleTable* table, std::uint64_t copies, std::uint64_t cells)
+        : table_(table), copies_(copies), cells_(cells) {}
+    HandleTable* table_;
+    std::uint64_t copies_, cells_;
+  };
+
+  // `check(copies_in_use, cells_in_use)` throws when `copies` and `cells` more do not fit.
+  Reservation reserve(
+      std::uint64_t copies, std::uint64_t cells,
+      const std::function<void(std::uint64_t copies_in_use, std::uint64_t cells_in_use)>& check);
+
+  // Takes the handle and its reservation, gives it a fresh id (never 0, never reused by this
+  // process, and unlikely to be one an earlier server process gave out) and returns it.
+  std::shared_ptr<Handle> add(Handle handle, Reservation reservation);
 
   // The handle `id` of `client`, touched. RequestError NOT_FOUND for an unknown id,
   // PERMISSION_DENIED for another client's.
-  Handle& use(std::uint64_t id, std::string_view client, Clock::time_point now);
+  std::shared_ptr<Handle> use(std::uint64_t id, std::string_view client, Clock::time_point now);
+
+  // The handle `id` if it is `client`'s, untouched; nullptr otherwise.
+  std::shared_ptr<const Handle> find_own(std::uint64_t id, std::string_view client) const;
+
+  // Marks a handle used at `when`: at the end of a request too, so that a request longer than
+  // the idle timeout does not leave its handle to be reaped the moment it ends.
+  void touch(Handle& handle, Clock::time_point when);
 
   ClosedHandle close(std::uint64_t id, std::string_view client);
 
-  // Removes the handles untouched for longer than `timeout`.
+  // Takes out the handles untouched for longer than `timeout`, but none a request is using.
   std::vector<ClosedHandle> reap(Clock::time_point now, Clock::duration timeout);
 
-  std::size_t size() const { return handles_.size(); }
-  std::uint64_t copies_total() const { return copies_total_; }
-  std::uint64_t cells_total() const { return cells_total_; }
+  std::size_t size() const;
+  std::uint64_t copies_total() const;
+  std::uint64_t cells_total() const;
 
  private:
-  Handle& find(std::uint64_t id, std::string_view client);
-  ClosedHandle erase(std::unordered_map<std::uint64_t, Handle>::iterator it, Clock::time_point now);
+  using Map = std::unordered_map<std::uint64_t, std::shared_ptr<Handle>>;
+  Map::iterator find(std::uint64_t id, std::string_view client);
+  ClosedHandle erase(Map::iterator it, Clock::time_point now);
+  void release(std::uint64_t copies, std::uint64_t cells);
 
-  std::unordered_map<std::uint64_t, Handle> handles_;
+  mutable std::mutex mutex_;
+  Map handles_;
   std::uint64_t next_id_;
-  std::uint64_t copies_total_ = 0;
+  std::uint64_t copies_total_ = 0;  // reserved ones included
   std::uint64_t cells_total_ = 0;
 };
 

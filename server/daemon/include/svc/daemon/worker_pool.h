@@ -26,7 +26,8 @@ class WorkerPool {
   // clamped to 1..4 x size()). Ranges are claimed by whoever is free, the caller included,
   // and the caller waits only for ranges a worker has started: on a loaded machine, a worker
   // the scheduler has not run yet costs nothing. Returns when every range is done and
-  // rethrows the first exception a range threw.
+  // rethrows the first exception a range threw. Several threads may call it at once: while
+  // one call has the pool, the others run their whole range on their own thread.
   void parallel_for(int n, int parts, const std::function<void(int, int)>& fn);
 
  private:
