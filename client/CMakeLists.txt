@@ -5,6 +5,7 @@ find_package(cppzmq REQUIRED)
 add_library(svc_client STATIC
   src/client.cc
   src/batch_decode.cc
+  src/response_reader.cc
   src/config_field.cc
   src/metrics.cc
   src/vector_env.cc

@@ -8,7 +8,7 @@ namespace svc::detail {
 namespace {
 
 // resize + memcpy: assigning char iterators to a vector<uint8_t> would go byte by byte.
-void copy_bytes(const std::string& in, std::vector<std::uint8_t>& out) {
+void copy_bytes(std::string_view in, std::vector<std::uint8_t>& out) {
   out.resize(in.size());
   if (!in.empty()) std::memcpy(out.data(), in.data(), in.size());
 }
@@ -36,15 +36,15 @@ void decode_infos(const v1::Infos& in, std::size_t n, std::vector<Info>& out) {
 
 }  // namespace
 
-void decode_batch(const v1::Batch& in, Batch& out) {
+void decode_batch(const v1::Batch& in, std::string_view observations, Batch& out) {
   const std::size_t n = in.num_copies();
   out.num_copies = static_cast<int>(n);
-  if (n == 0 || in.observations().size() % n != 0) {
-    throw ProtocolError("malformed reply: " + std::to_string(in.observations().size()) +
+  if (n == 0 || observations.size() % n != 0) {
+    throw ProtocolError("malformed reply: " + std::to_string(observations.size()) +
                         " observation bytes for " + std::to_string(n) + " copies");
   }
-  out.observation_size = in.observations().size() / n;
-  copy_bytes(in.observations(), out.observations);
+  out.observation_size = observations.size() / n;
+  copy_bytes(observations, out.observations);
   expect_size(in.rewards(), n, "rewards");
   expect_size(in.terminated(), n, "terminated");
   expect_size(in.truncated(), n, "truncated");

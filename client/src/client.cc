@@ -1,6 +1,5 @@
 #include "svc/client/client.h"
 
-#include <google/protobuf/io/coded_stream.h>
 #include <malloc.h>
 
 #include <cstring>
@@ -11,6 +10,7 @@
 #include <zmq.hpp>
 
 #include "batch_decode.h"
+#include "response_reader.h"
 
 namespace svc {
 
@@ -124,9 +124,9 @@ struct Client::Impl {
     }
   }
 
-  // Parses `reply` into `response`. A step result is merged into the previous one after
-  // clearing it, which keeps its buffers: parsing from scratch would free and reallocate
-  // every column of every batch.
+  // Reads `reply` into `response`, a batch's observations left in `reply` (`observations`).
+  // A step result is read into the previous one after clearing it, which keeps its buffers:
+  // parsing from scratch would free and reallocate every column of every batch.
   bool parse_reply() {
     if (response.has_step()) {
       response.mutable_step()->Clear();
@@ -135,9 +135,8 @@ struct Client::Impl {
     } else {
       response.Clear();
     }
-    google::protobuf::io::CodedInputStream input(static_cast<const std::uint8_t*>(reply.data()),
-                                                 static_cast<int>(reply.size()));
-    return response.MergeFromCodedStream(&input) && input.ConsumedEntireMessage();
+    return detail::read_response({static_cast<const char*>(reply.data()), reply.size()}, response,
+                                 observations);
   }
 
   void greet(SteadyClock::time_point deadline) {
@@ -201,6 +200,7 @@ struct Client::Impl {
   v1::Request step_request;  // reused: the hot path allocates as little as it can
   zmq::message_t reply;
   v1::Response response;
+  std::string_view observations;  // the last batch's, in `reply`
 };
 
 Client::Client(std::string endpoint, ClientOptions options)
@@ -243,7 +243,7 @@ Batch Client::reset(std::uint64_t handle, std::optional<std::uint64_t> seed,
   }
   const auto& r = impl_->round_trip(request, v1::Response::kReset, "reset");
   Batch batch;
-  detail::decode_batch(r.reset().batch(), batch);
+  detail::decode_batch(r.reset().batch(), impl_->observations, batch);
   return batch;
 }
 
@@ -284,7 +284,7 @@ void Client::receive_step(Batch& out) {
   impl_->pending.pop_front();
   const auto& r = impl_->await(p.id, p.deadline, "step");
   impl_->check(r, v1::Response::kStep, "step");
-  detail::decode_batch(r.step().batch(), out);
+  detail::decode_batch(r.step().batch(), impl_->observations, out);
 }
 
 Rendered Client::render(std::uint64_t handle, int copy, v1::RenderFormat format) {
@@ -316,7 +316,15 @@ std::chrono::nanoseconds Client::ping() {
 v1::Response Client::call(v1::Request request) {
   impl_->no_pipelined_steps("call");
   const auto deadline = SteadyClock::now() + options_.deadline;
-  return impl_->await(impl_->send(request, deadline, "call"), deadline, "call");
+  v1::Response response = impl_->await(impl_->send(request, deadline, "call"), deadline, "call");
+  // The whole Response, observations back in their batch.
+  v1::Batch* batch = response.has_step()    ? response.mutable_step()->mutable_batch()
+                     : response.has_reset() ? response.mutable_reset()->mutable_batch()
+                                            : nullptr;
+  if (batch && batch->observations().empty()) {
+    batch->set_observations(impl_->observations.data(), impl_->observations.size());
+  }
+  return response;
 }
 
 }  // namespace svc
