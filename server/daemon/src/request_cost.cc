@@ -12,7 +12,7 @@ namespace {
 // only has to fall on the right side of kQuickRequestNs.
 constexpr std::uint64_t kStepNsPerCopy = 150;    // step, encode, serialize one copy
 constexpr std::uint64_t kCellNs = 5;             // generate (make, reset) or free one cell
-constexpr std::uint64_t kRenderNsPerPixel = 10;  // draw and PNG-encode one pixel
+constexpr std::uint64_t kRenderNsPerPixel = 30;  // draw and PNG-encode one pixel
 constexpr std::uint64_t kMapByteNs = 20;         // parse or decode one byte of a map file
 
 std::uint64_t cells_per_copy(const Handle& handle) {
