@@ -131,6 +131,7 @@ class FloorEcho {
     waitpid(child_, nullptr, 0);
     std::filesystem::remove_all(dir_);
   }
+  pid_t pid() const { return child_; }
   void operator()() {
     dealer_.send(zmq::buffer(request_));
     (void)dealer_.recv(reply_);
@@ -153,6 +154,27 @@ std::string load_average() {
   char text[64];
   std::snprintf(text, sizeof text, "%.2f %.2f %.2f", a, b, c);
   return text;
+}
+
+// CPU time the threads of process `pid` have had, in ns (/proc/PID/task/*/schedstat): what
+// a request costs, whatever else the machine runs meanwhile.
+std::uint64_t cpu_ns(pid_t pid) {
+  std::uint64_t total = 0;
+  for (const auto& task :
+       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    std::ifstream in(task.path() / "schedstat");
+    std::uint64_t ns = 0;
+    if (in >> ns) total += ns;
+  }
+  return total;
+}
+
+// CPU µs a round of `round` costs the process `far` and this one, over `n` rounds.
+template <typename F>
+std::pair<double, double> cpu_per_round(pid_t far, F&& round, int n) {
+  const std::uint64_t far0 = cpu_ns(far), self0 = cpu_ns(getpid());
+  for (int i = 0; i < n; ++i) round();
+  return {(cpu_ns(far) - far0) / 1e3 / n, (cpu_ns(getpid()) - self0) / 1e3 / n};
 }
 
 long rss_kib(pid_t pid) {
@@ -206,6 +228,7 @@ int main(int argc, char** argv) {
               server.endpoint().c_str(), client.hello().server_version().c_str(), int(server.pid()),
               load_average().c_str());
   double floor = 0, lockstep = 0, floor_256 = 0, over_floor_256 = 0;
+  std::pair<double, double> cpu_256, cpu_floor_256;  // µs a request: far end, this process
   std::vector<std::pair<int, double>> batched;
   long rss_before = 0, rss_4096 = 0;
   if (throughput) {
@@ -258,6 +281,9 @@ int main(int argc, char** argv) {
             echo_256, [&] { client.step(h, actions[k++ & 7], batch); }, 20);
         reply_256 = reply;
         over_floor_256 = requests / floor_256;
+        cpu_floor_256 = cpu_per_round(echo_256.pid(), echo_256, 2000);
+        cpu_256 = cpu_per_round(
+            server.pid(), [&] { client.step(h, actions[k++ & 7], batch); }, 2000);
       } else {
         requests = per_second([&] { client.step(h, actions[k++ & 7], batch); }, 20);
       }
@@ -267,6 +293,10 @@ int main(int argc, char** argv) {
       if (n == 256) {
         std::printf("    floor at that reply size (%zu B): %.0f round trips/s (%.2f x)\n",
                     reply_256, floor_256, over_floor_256);
+        std::printf(
+            "    CPU a request: server %.1f us + client %.1f us; the floor's: echo %.1f us + "
+            "dealer %.1f us\n",
+            cpu_256.first, cpu_256.second, cpu_floor_256.first, cpu_floor_256.second);
       }
       client.close(h);
     }
@@ -298,6 +328,10 @@ int main(int argc, char** argv) {
       std::printf(", \"batched_steps_per_s_%d\": %.0f", n, rate);
     std::printf(", \"floor_rtt_per_s_256_copy_reply\": %.0f, \"batched_256_over_floor\": %.3f",
                 floor_256, over_floor_256);
+    std::printf(
+        ", \"cpu_us_256_server\": %.1f, \"cpu_us_256_client\": %.1f, "
+        "\"cpu_us_256_floor_echo\": %.1f, \"cpu_us_256_floor_dealer\": %.1f",
+        cpu_256.first, cpu_256.second, cpu_floor_256.first, cpu_floor_256.second);
     std::printf(", \"server_rss_mib_idle\": %.1f, \"server_rss_mib_4096_copies\": %.1f",
                 rss_before / 1024.0, rss_4096 / 1024.0);
   }
