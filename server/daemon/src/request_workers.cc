@@ -30,7 +30,7 @@ void RequestWorkers::stop() {
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
-    jobs_.clear();
+    std::erase_if(jobs_, [](const Job& job) { return !job.request; });
   }
   job_ready_.notify_all();
   for (auto& t : threads_) t.join();
@@ -66,7 +66,7 @@ void RequestWorkers::run() {
     {
       std::unique_lock lock(mutex_);
       job_ready_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
-      if (jobs_.empty()) return;  // stopping
+      if (jobs_.empty()) return;  // stopping, and every request posted taken
       job = std::move(jobs_.front());
       jobs_.pop_front();
     }

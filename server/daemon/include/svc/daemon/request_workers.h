@@ -30,7 +30,7 @@ class RequestWorkers {
   };
 
   RequestWorkers(ServerCore& core, int threads);
-  // Waits for the jobs in progress; jobs not started are dropped.
+  // As stop().
   ~RequestWorkers();
   RequestWorkers(const RequestWorkers&) = delete;
   RequestWorkers& operator=(const RequestWorkers&) = delete;
@@ -44,8 +44,9 @@ class RequestWorkers {
   // Appends the finished jobs to `out`.
   void take_done(std::vector<Done>& out);
 
-  // Stops taking jobs, drops those not started and waits for those in progress, whose
-  // results take_done() then gives.
+  // Stops taking jobs and waits until every request posted is served (a request posted is
+  // one in hand: it gets its reply), whose results take_done() then gives. Housekeeping not
+  // started is dropped.
   void stop();
 
  private:
