@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -39,12 +40,28 @@ v1::EnvConfig big_picture() {
   return c;
 }
 
+// What a client thread found wrong. Catch2's assertions may only be made on the test's own
+// thread, so the clients of a concurrent test note their problems and the test checks them.
+struct Problems {
+  std::vector<std::string> found;
+  // False, noting `what`, when `ok` is not.
+  bool expect(bool ok, const std::string& what) {
+    if (!ok) found.push_back(what);
+    return ok;
+  }
+  std::string text() const {
+    std::string all;
+    for (const auto& f : found) all += f + "\n";
+    return all;
+  }
+};
+
 // A client that sends requests without waiting for their replies, then reads them all and
 // checks that they are its own, one each, in the order sent. Its ids are unique to it.
 class Pipeline {
  public:
-  Pipeline(const std::string& endpoint, int client)
-      : dealer_(endpoint), next_id_(std::uint64_t(client + 1) << 32) {}
+  Pipeline(const std::string& endpoint, int client, Problems& problems)
+      : dealer_(endpoint), next_id_(std::uint64_t(client + 1) << 32), problems_(problems) {}
 
   std::uint64_t send(v1::Request request) {
     request.set_request_id(++next_id_);
@@ -54,29 +71,37 @@ class Pipeline {
   }
   v1::Response round_trip(v1::Request request) {
     send(std::move(request));
-    return receive_all().front();
+    auto replies = receive_all();
+    return replies.empty() ? v1::Response() : replies.front();
   }
 
   // Every reply to what was sent, checked against its request; then nothing more comes.
+  // Stops at the first that is missing or wrong, with fewer replies than requests.
   std::vector<v1::Response> receive_all() {
     std::vector<v1::Response> replies;
     for (const v1::Request& request : sent_) {
-      v1::Response r = dealer_.receive_response(60s);
-      INFO("request " << request.request_id() << " (" << request.payload_case()
-                      << "): " << r.ShortDebugString().substr(0, 300));
-      REQUIRE(r.request_id() == request.request_id());
-      REQUIRE_FALSE(r.has_error());
-      REQUIRE(int(r.payload_case()) == int(request.payload_case()));
+      const auto frames = dealer_.receive(60s);
+      v1::Response r;
+      const std::string about = "request " + std::to_string(request.request_id()) + " (kind " +
+                                std::to_string(request.payload_case()) + "): ";
+      if (!problems_.expect(frames.size() == 1 && r.ParseFromString(frames[0]),
+                            about + "no reply, or not one Response") ||
+          !problems_.expect(r.request_id() == request.request_id() && !r.has_error() &&
+                                int(r.payload_case()) == int(request.payload_case()),
+                            about + "answered by " + r.ShortDebugString().substr(0, 300))) {
+        break;
+      }
       replies.push_back(std::move(r));
     }
     sent_.clear();
-    CHECK(dealer_.receive(50ms).empty());
+    problems_.expect(dealer_.receive(50ms).empty(), "a reply more than the requests");
     return replies;
   }
 
  private:
   RawDealer dealer_;
   std::uint64_t next_id_;
+  Problems& problems_;
   std::vector<v1::Request> sent_;
 };
 
@@ -126,14 +151,25 @@ std::uint64_t picture_handle(RawDealer& d) {
 }
 
 // The batch is what an in-process VectorEnv gives after the same calls.
-void check_batch(const v1::Batch& batch, const svc::sim::VectorEnv& expected) {
-  REQUIRE(batch.observations().size() == expected.observations().size());
-  CHECK(std::memcmp(batch.observations().data(), expected.observations().data(),
-                    expected.observations().size()) == 0);
-  REQUIRE(batch.rewards_size() == expected.size());
+void check_batch(const v1::Batch& batch, const svc::sim::VectorEnv& expected, Problems& problems,
+                 const std::string& what) {
+  if (!problems.expect(batch.observations().size() == expected.observations().size() &&
+                           batch.rewards_size() == expected.size() &&
+                           batch.infos().steps_size() == expected.size(),
+                       what + ": " + std::to_string(batch.observations().size()) +
+                           " observation bytes, " + std::to_string(batch.rewards_size()) +
+                           " rewards")) {
+    return;
+  }
+  problems.expect(std::memcmp(batch.observations().data(), expected.observations().data(),
+                              expected.observations().size()) == 0,
+                  what + ": other observations");
   for (int i = 0; i < expected.size(); ++i) {
-    CHECK(batch.rewards(i) == expected.rewards()[i]);
-    CHECK(batch.infos().steps(i) == expected.infos()[i].steps);
+    if (!problems.expect(batch.rewards(i) == expected.rewards()[i] &&
+                             batch.infos().steps(i) == expected.infos()[i].steps,
+                         what + ": copy " + std::to_string(i) + "'s reward or step count")) {
+      return;
+    }
   }
 }
 
@@ -144,13 +180,13 @@ std::vector<std::uint8_t> moves(int n, svc::sim::Random& random) {
 }
 
 // A training loop: one small copy, 120 steps and a few pings sent at once.
-void light_client(const std::string& endpoint, int client) {
-  Pipeline p(endpoint, client);
+void light_client(const std::string& endpoint, int client, Problems& problems) {
+  Pipeline p(endpoint, client, problems);
   const v1::EnvConfig c = config(12, 40);
   const std::uint64_t h = p.round_trip(make(c, 1, client)).make().handle();
   svc::sim::VectorEnv expected(svc::daemon::to_sim_config(c), 1, client);
   expected.reset();
-  check_batch(p.round_trip(reset(h)).reset().batch(), expected);
+  check_batch(p.round_trip(reset(h)).reset().batch(), expected, problems, "reset");
   svc::sim::Random random(client);
   std::vector<std::vector<std::uint8_t>> actions;
   for (int t = 0; t < 120; ++t) {
@@ -162,16 +198,17 @@ void light_client(const std::string& endpoint, int client) {
   std::size_t t = 0;
   for (const v1::Response& r : replies) {
     if (!r.has_step()) continue;
-    expected.step(actions[t++]);
-    check_batch(r.step().batch(), expected);
+    expected.step(actions[t]);
+    check_batch(r.step().batch(), expected, problems, "step " + std::to_string(t));
+    ++t;
   }
-  CHECK(t == actions.size());
+  problems.expect(t == actions.size(), std::to_string(t) + " steps answered");
 }
 
 // Slow and quick requests mixed in one pipeline: the quick ones wait their turn behind the
 // slow ones of the same client.
-void heavy_client(const std::string& endpoint, int client) {
-  Pipeline p(endpoint, client);
+void heavy_client(const std::string& endpoint, int client, Problems& problems) {
+  Pipeline p(endpoint, client, problems);
   const v1::EnvConfig many = config(100);
   constexpr int kCopies = 256;
   const std::uint64_t batch = p.round_trip(make(many, kCopies, client)).make().handle();
@@ -188,15 +225,17 @@ void heavy_client(const std::string& endpoint, int client) {
   p.send(close(picture));
   p.send(ping("after the close"));
   const auto replies = p.receive_all();
-  CHECK(replies[5].render().width() == 8 * (512 + 512));
-  CHECK(replies[6].ping().payload() == "after the render");
-  CHECK(replies[9].ping().payload() == "after the close");
+  if (!problems.expect(replies.size() == 10, std::to_string(replies.size()) + " replies")) return;
+  problems.expect(replies[5].render().width() == 8 * (512 + 512), "the render's width");
+  problems.expect(replies[6].ping().payload() == "after the render", "the ping after the render");
+  problems.expect(replies[9].ping().payload() == "after the close", "the ping after the close");
   expected.reset();
-  check_batch(replies[0].reset().batch(), expected);
+  check_batch(replies[0].reset().batch(), expected, problems, "reset");
   const std::size_t steps_at[] = {1, 2, 3, 7};
   for (std::size_t k = 0; k < 4; ++k) {
     expected.step(actions[k]);
-    check_batch(replies[steps_at[k]].step().batch(), expected);
+    check_batch(replies[steps_at[k]].step().batch(), expected, problems,
+                "step " + std::to_string(k));
   }
   p.round_trip(close(batch));
 }
@@ -227,10 +266,19 @@ TEST_CASE("a slow request of one client does not hold up another client's quick 
 
 TEST_CASE("slow and quick requests mixed: one reply per request, in order, none misrouted") {
   ServerProcess server(SVC_SERVER_BINARY);
+  std::vector<Problems> problems(6);
   std::vector<std::thread> clients;
-  for (int c = 0; c < 2; ++c) clients.emplace_back(heavy_client, server.endpoint(), c);
-  for (int c = 2; c < 6; ++c) clients.emplace_back(light_client, server.endpoint(), c);
+  for (int c = 0; c < 2; ++c) {
+    clients.emplace_back(heavy_client, server.endpoint(), c, std::ref(problems[c]));
+  }
+  for (int c = 2; c < 6; ++c) {
+    clients.emplace_back(light_client, server.endpoint(), c, std::ref(problems[c]));
+  }
   for (auto& t : clients) t.join();
+  for (int c = 0; c < 6; ++c) {
+    INFO((c < 2 ? "heavy" : "light") << " client " << c << ":\n" << problems[c].text());
+    CHECK(problems[c].found.empty());
+  }
   CHECK(server.running());
 }
 
