@@ -10,7 +10,11 @@ namespace {
 
 // Measured on the development machine (wire_bench, sim_bench), rounded up: the estimate
 // only has to fall on the right side of kQuickRequestNs.
-constexpr std::uint64_t kStepNsPerCopy = 150;    // step, encode, serialize one copy
+constexpr std::uint64_t kStepNsPerCopy = 150;  // step, encode, serialize one copy
+// A larger observation costs more to compute and write: a third of a ns a byte, 161 ns for
+// the default 4 x 11 x 11, ~1 us for memory mode's 26 x 11 x 11, whose steps cost about four
+// times as much (sim_bench) and whose replies are six times as large.
+constexpr std::uint64_t kObservationBytesPerNs = 3;
 constexpr std::uint64_t kCellNs = 5;             // generate (make, reset) or free one cell
 constexpr std::uint64_t kRenderNsPerPixel = 30;  // draw and PNG-encode one pixel
 constexpr std::uint64_t kMapByteNs = 20;         // parse or decode one byte of a map file
@@ -68,13 +72,20 @@ std::uint64_t request_cost_ns(const v1::Request& request, const Handle* handle) 
              cells_per_copy(*handle) * kCellNs;
     case v1::Request::kStep:
       if (!handle) return 0;
-      return std::uint64_t(handle->env->size()) * kStepNsPerCopy +
+      return std::uint64_t(handle->env->size()) *
+                 std::max<std::uint64_t>(kStepNsPerCopy,
+                                         handle->env->observation_size() / kObservationBytesPerNs) +
              resets_due(*handle->env) * cells_per_copy(*handle) * kCellNs;
     case v1::Request::kRender: {
       if (!handle) return 0;
-      const std::uint64_t px = std::max(1, handle->env->config().cell_px);
+      // As sim::render_width and render_height, from the spec: before a reset there is no
+      // World to ask (the request is then refused, quickly, but the estimate need not know).
+      const sim::Config& config = handle->env->config();
+      const std::uint64_t px = std::max(1, config.cell_px);
       const std::uint64_t h = handle->spec.config().height(), w = handle->spec.config().width();
-      return h * px * (w + h) * px * kRenderNsPerPixel;
+      const std::uint64_t panels_w =
+          w * (config.observation == sim::ObservationMode::kMemory ? 2 : 1);
+      return h * px * (panels_w + h) * px * kRenderNsPerPixel;
     }
     case v1::Request::kClose:
       return handle ? handle->cells * kCellNs : 0;

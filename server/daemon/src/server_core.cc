@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <limits>
 #include <new>
 #include <optional>
 #include <vector>
@@ -196,8 +197,14 @@ std::uint64_t ServerCore::cost_ns(std::string_view client, const v1::Request& re
     default:
       break;
   }
-  const std::shared_ptr<const Handle> handle = id ? handles_.find_own(id, client) : nullptr;
-  return request_cost_ns(request, handle.get());
+  try {
+    const std::shared_ptr<const Handle> handle = id ? handles_.find_own(id, client) : nullptr;
+    return request_cost_ns(request, handle.get());
+  } catch (const std::exception&) {
+    // Not known (out of memory, say): slow, so a worker serves it, where whatever goes wrong
+    // becomes the reply instead of reaching the socket loop.
+    return std::numeric_limits<std::uint64_t>::max();
+  }
 }
 
 void ServerCore::fail(std::string_view client, std::string_view kind, std::uint64_t request_id,

@@ -62,7 +62,7 @@ class ServerCore {
                      Clock::time_point now = Clock::now());
 
   // Roughly how long serving `request` of `client` takes (request_cost.h). Call it while
-  // none of the client's requests is being served.
+  // none of the client's requests is being served. Never throws.
   std::uint64_t cost_ns(std::string_view client, const v1::Request& request) const;
 
   // Closes, and logs, the handles idle longer than Limits::idle_timeout_s; returns how many.
