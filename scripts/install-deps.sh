@@ -40,13 +40,19 @@ CONTAINER_CHECK_PACKAGES=(
   qemu-user
 )
 
+# scripts/wire_instructions.sh counts instructions under callgrind.
+PROFILE_PACKAGES=(
+  valgrind
+)
+
 case "${1:-all}" in
   build) PACKAGES=("${BUILD_PACKAGES[@]}") ;;
   server) PACKAGES=("${SERVER_LIBRARIES[@]}") ;;
   runtime) PACKAGES=("${SERVER_LIBRARIES[@]}" "${AGENT_LIBRARIES[@]}" "${PYTHON_PACKAGES[@]}") ;;
   all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}" "${PYTHON_DEV_PACKAGES[@]}") ;;
   container-check) PACKAGES=("${CONTAINER_CHECK_PACKAGES[@]}") ;;
-  *) echo "usage: $0 [all|build|server|runtime|container-check]" >&2; exit 2 ;;
+  profile) PACKAGES=("${PROFILE_PACKAGES[@]}") ;;
+  *) echo "usage: $0 [all|build|server|runtime|container-check|profile]" >&2; exit 2 ;;
 esac
 
 SUDO=""
