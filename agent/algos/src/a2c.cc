@@ -58,21 +58,7 @@ void A2c::set_training_progress(double fraction) {
 }
 
 void A2c::act(const Observations& observations, std::span<std::uint8_t> actions) {
-  const auto copies = static_cast<std::size_t>(observations.count);
-  last_action_.resize(copies, -1);
-  bumped_.resize(copies);
-  const bool memory = features_.encoding == Encoding::kMemory;
-  if (features_.bumper) {
-    previous_.resize(observations.data.size());
-    for (std::size_t i = 0; i < copies; ++i) {
-      const auto obs = observations[static_cast<int>(i)];
-      const std::span<std::uint8_t> prev(previous_.data() + i * observations.size,
-                                         observations.size);
-      bumped_[i] = bumped_move(obs, prev, features_, last_action_[i]);
-      if (memory) std::copy(obs.begin(), obs.end(), prev.begin());
-    }
-  }
-  to_sparse_features(observations, features_, acting_, bumped_);
+  to_sparse_features(observations, features_, acting_, bumper_.sense(observations, features_));
   nn::Matrix logits = actor_.forward(acting_, nn::Mode::kInference);
   if (mask_walls_)
     for (int i = 0; i < observations.count; ++i)
@@ -81,82 +67,47 @@ void A2c::act(const Observations& observations, std::span<std::uint8_t> actions)
   for (int i = 0; i < observations.count; ++i) {
     actions[i] = choose_action(p, i, rng_, deterministic_);
     if (p.rows() < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
-    last_action_[static_cast<std::size_t>(i)] = actions[i];
+    bumper_.chose(i, actions[i]);
   }
 }
 
 void A2c::observe(const Transition& t) {
-  // A new episode starts with no move tried.
-  if (last_action_.size() == static_cast<std::size_t>(t.observations.count))
-    for (int i = 0; i < t.observations.count; ++i)
-      if (t.terminated[i] || t.truncated[i]) last_action_[static_cast<std::size_t>(i)] = -1;
+  bumper_.episodes_ended(t);
   if (!training_) return;
-  if (steps_ >= n_steps_) update();  // a driver that never calls learn() still trains
-  const int copies = t.observations.count;
-  if (steps_ == 0) {
-    copies_ = copies;
-    states_.clear(features_.inputs());
-    bootstrap_.clear(features_.inputs());
-    bootstrap_samples_.clear();
-    actions_.clear();
-    forced_.clear();
-    blocked_.clear();
-    terminated_.clear();
-    truncated_.clear();
-    rewards_.clear();
-  } else if (copies != copies_) {
-    throw std::invalid_argument("a2c: the number of copies changed within a rollout");
-  }
-  const bool last = steps_ + 1 == n_steps_;
-  for (int i = 0; i < copies; ++i) {
-    append_sparse_features(t.observations[i], features_, states_,
-                           bumped_.empty() ? -1 : bumped_[static_cast<std::size_t>(i)]);
-    if ((t.truncated[i] && !t.terminated[i]) || (last && !t.terminated[i])) {
-      append_sparse_features(
-          t.next_observations[i], features_, bootstrap_,
-          bumped_move(t.next_observations[i], t.observations[i], features_, t.actions[i]));
-      bootstrap_samples_.push_back(steps_ * copies + i);
-    }
-    // A forced STOP (walled_in) is no choice of the policy's: it is learned from as a move
-    // without reward whose advantage is zeroed in update().
-    const bool forced = t.actions[i] >= policy_actions_;
-    rewards_.push_back(forced ? 0.0f : static_cast<float>(reward_scale_ * t.rewards[i]));
-    actions_.push_back(forced ? 0 : t.actions[i]);
-    forced_.push_back(forced);
+  if (rollout_.steps() >= n_steps_) update();  // a driver that never calls learn() still trains
+  if (rollout_.steps() == 0) blocked_.clear();
+  // acting_ holds act()'s inputs for t.observations: the trainer observes a step before it
+  // acts on the next one.
+  rollout_.add(acting_, t, features_, policy_actions_, reward_scale_,
+               rollout_.steps() + 1 == n_steps_);
+  for (int i = 0; i < t.observations.count; ++i)
     blocked_.push_back(mask_walls_ ? blocked_moves(t.observations[i], features_) : 0);
-  }
-  terminated_.insert(terminated_.end(), t.terminated.begin(), t.terminated.end());
-  truncated_.insert(truncated_.end(), t.truncated.begin(), t.truncated.end());
-  ++steps_;
 }
 
 void A2c::learn() {
-  if (training_ && steps_ >= n_steps_) update();
+  if (training_ && rollout_.steps() >= n_steps_) update();
 }
 
 void A2c::update() {
-  const int n = steps_ * copies_;
+  const int n = rollout_.samples();
   // The bootstrap values first: a forward pass keeps its input for backward(), so the
   // training pass must be the critic's last before it.
-  std::vector<nn::Scalar> next_values(static_cast<std::size_t>(n), 0);
-  if (bootstrap_.cols() > 0) {
-    const nn::Matrix v = critic_.forward(bootstrap_, nn::Mode::kInference);
-    for (int j = 0; j < bootstrap_.cols(); ++j) next_values[bootstrap_samples_[j]] = v(0, j);
-  }
+  const std::vector<nn::Scalar> next_values = rollout_.next_values(critic_);
   actor_.zero_grad();
   critic_.zero_grad();
-  const nn::Matrix values = critic_.forward(states_, nn::Mode::kTrain);
+  const nn::Matrix values = critic_.forward(rollout_.states(), nn::Mode::kTrain);
   const Advantages a = estimate_advantages(
-      Rollout{steps_, copies_, rewards_, terminated_, truncated_,
-              std::span<const nn::Scalar>(values.data(), static_cast<std::size_t>(n)), next_values},
+      rollout_.view(std::span<const nn::Scalar>(values.data(), static_cast<std::size_t>(n)),
+                    next_values),
       gamma_, gae_lambda_);
 
+  // A forced STOP (walled_in) is no choice of the policy's: no advantage (OnPolicyRollout).
   std::vector<nn::Scalar> advantages = a.advantages;
   for (int k = 0; k < n; ++k)
-    if (forced_[static_cast<std::size_t>(k)]) advantages[static_cast<std::size_t>(k)] = 0;
-  nn::Matrix logits = actor_.forward(states_, nn::Mode::kTrain);
+    if (rollout_.forced()[static_cast<std::size_t>(k)]) advantages[static_cast<std::size_t>(k)] = 0;
+  nn::Matrix logits = actor_.forward(rollout_.states(), nn::Mode::kTrain);
   for (int k = 0; k < n; ++k) mask_moves(logits, k, blocked_[static_cast<std::size_t>(k)]);
-  const auto pg = nn::policy_gradient(logits, actions_, advantages, ent_coef_);
+  const auto pg = nn::policy_gradient(logits, rollout_.actions(), advantages, ent_coef_);
   actor_.backward(pg.grad, false);
   const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));
   critic_.backward(vf.grad * static_cast<nn::Scalar>(vf_coef_), false);
@@ -166,7 +117,7 @@ void A2c::update() {
   nn::clip_grad_norm(params, max_grad_norm_);
   optimizer_.step(params);
   ++updates_;
-  steps_ = 0;
+  rollout_.clear();
 }
 
 // The rollout in progress is not kept: a checkpoint is taken or resumed where the episodes in

@@ -70,7 +70,9 @@ Progress train(Agent& agent, ResilientVectorEnv& env, const TrainOptions& option
   while (state.steps < options.steps) {
     if (options.interrupted && options.interrupted->load()) break;
     const Observations obs{current, copies, size};
-    agent.set_training_progress(static_cast<double>(progress.steps) /
+    // Every step, from the run's own count: a schedule (lr_decay) moves smoothly and a resumed
+    // run goes on where it was, not from the last progress line's count.
+    agent.set_training_progress(static_cast<double>(state.steps) /
                                 static_cast<double>(options.steps));
     agent.act(obs, actions);
     env.send_step(actions);

@@ -23,7 +23,9 @@
 #include <vector>
 
 #include "svc/agent/agent.h"
+#include "svc/agent/bumper_input.h"
 #include "svc/agent/features.h"
+#include "svc/agent/on_policy_rollout.h"
 #include "svc/agent/registry.h"
 #include "svc/nn/rmsprop.h"
 #include "svc/nn/rng.h"
@@ -61,20 +63,9 @@ class A2c : public Agent {
   bool training_ = true, deterministic_ = false;
   std::uint64_t updates_ = 0;
   nn::SparseBatch acting_;  // act()'s input, reused from step to step
-  // Per copy: the action act() chose last (-1 at an episode's start), and the bumper input
-  // of act()'s observation (bumped_move), which observe() learns from.
-  std::vector<int> last_action_, bumped_;
-  std::vector<std::uint8_t> previous_;  // memory mode: act()'s last observation of each copy
-
-  // The rollout so far, sample k = t * copies + i. `bootstrap` holds the next observations
-  // whose values the returns need - truncated copies' final observations and, at the last
-  // step, every copy's - and bootstrap_samples the samples they belong to.
-  int steps_ = 0, copies_ = 0;
-  nn::SparseBatch states_, bootstrap_;
-  std::vector<int> bootstrap_samples_;
-  std::vector<std::uint8_t> actions_, terminated_, truncated_, forced_;
+  BumperInput bumper_;
+  OnPolicyRollout rollout_;
   std::vector<std::uint8_t> blocked_;  // each sample's blocked_moves() (mask_walls)
-  std::vector<float> rewards_;
 };
 
 }  // namespace svc::agent
