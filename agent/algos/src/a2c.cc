@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "actor_critic_state.h"
 #include "spec_sizes.h"
 #include "svc/agent/action_mask.h"
 #include "svc/agent/categorical.h"
@@ -112,35 +113,19 @@ void A2c::update() {
   const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));
   critic_.backward(vf.grad * static_cast<nn::Scalar>(vf_coef_), false);
 
-  auto params = actor_.parameters();
-  for (auto& p : critic_.parameters()) params.push_back(p);
+  const auto params = actor_critic_parameters(actor_, critic_);
   nn::clip_grad_norm(params, max_grad_norm_);
   optimizer_.step(params);
   ++updates_;
   rollout_.clear();
 }
 
-// The rollout in progress is not kept: a checkpoint is taken or resumed where the episodes in
-// flight are cut off anyway.
 void A2c::save(nn::CheckpointWriter& w) {
-  w.add("actor", actor_);
-  w.add("critic", critic_);
-  w.add("optimizer", optimizer_);
-  w.add("rng", rng_);
-  w.set_counter("updates", updates_);
+  save_actor_critic(w, actor_, critic_, optimizer_, rng_, updates_);
 }
 
 void A2c::load(const nn::CheckpointReader& r) {
-  // The optimiser steps the actor's parameters, then the critic's (update()).
-  auto params = actor_.parameters();
-  for (auto& p : critic_.parameters()) params.push_back(p);
-  nn::Restore(r)
-      .network("actor", actor_)
-      .network("critic", critic_)
-      .optimizer("optimizer", optimizer_, params)
-      .rng("rng", rng_)
-      .counter("updates", updates_)
-      .apply();
+  load_actor_critic(r, actor_, critic_, optimizer_, rng_, updates_);
 }
 
 }  // namespace svc::agent

@@ -5,6 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "actor_critic_state.h"
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/returns.h"
@@ -159,35 +160,19 @@ double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Sc
       nn::clipped_value_loss(critic_.forward(batch, nn::Mode::kTrain), old_values, ret, vf_clip_);
   critic_.backward(value_loss.grad * static_cast<nn::Scalar>(vf_coef_), false);
 
-  auto params = actor_.parameters();
-  for (auto& p : critic_.parameters()) params.push_back(p);
+  const auto params = actor_critic_parameters(actor_, critic_);
   nn::clip_grad_norm(params, max_grad_norm_);
   optimizer_.step(params);
   ++updates_;
   return surrogate.approx_kl;
 }
 
-// As a2c's: the rollout in progress is not kept, since a checkpoint is taken or resumed
-// where the episodes in flight are cut off anyway.
 void Ppo::save(nn::CheckpointWriter& w) {
-  w.add("actor", actor_);
-  w.add("critic", critic_);
-  w.add("optimizer", optimizer_);
-  w.add("rng", rng_);
-  w.set_counter("updates", updates_);
+  save_actor_critic(w, actor_, critic_, optimizer_, rng_, updates_);
 }
 
 void Ppo::load(const nn::CheckpointReader& r) {
-  // The optimiser steps the actor's parameters, then the critic's (train_minibatch()).
-  auto params = actor_.parameters();
-  for (auto& p : critic_.parameters()) params.push_back(p);
-  nn::Restore(r)
-      .network("actor", actor_)
-      .network("critic", critic_)
-      .optimizer("optimizer", optimizer_, params)
-      .rng("rng", rng_)
-      .counter("updates", updates_)
-      .apply();
+  load_actor_critic(r, actor_, critic_, optimizer_, rng_, updates_);
 }
 
 }  // namespace svc::agent
