@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "json_line.h"
 #include "run.h"
 #include "server_process.h"
 
@@ -57,12 +58,6 @@ int main(int argc, char** argv) {
       if (envs == 16) json[key + "_train_steps_per_s"] = p.steps_per_s;
     }
   }
-  std::string out = "{";
-  for (const auto& [k, v] : json) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%s\"%s\": %.1f", out.size() > 1 ? ", " : "", k.c_str(), v);
-    out += buf;
-  }
-  std::printf("%s}\n", out.c_str());
+  svc::bench::print_json_line(json);
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 
+#include "json_line.h"
 #include "run.h"
 #include "server_process.h"
 #include "svc/nn/checkpoint.h"
@@ -100,11 +101,5 @@ int main(int argc, char** argv) {
     json[c.name + "_load_ms"] = load_ms;
   }
   std::filesystem::remove(path);
-  std::string out = "{";
-  for (const auto& [k, v] : json) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%s\"%s\": %.2f", out.size() > 1 ? ", " : "", k.c_str(), v);
-    out += buf;
-  }
-  std::printf("%s}\n", out.c_str());
+  svc::bench::print_json_line(json, 2);
 }

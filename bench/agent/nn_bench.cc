@@ -14,6 +14,7 @@
 #include <map>
 #include <string>
 
+#include "json_line.h"
 #include "svc/nn/dense.h"
 #include "svc/nn/rng.h"
 #include "svc/nn/sparse.h"
@@ -83,12 +84,6 @@ int main(int argc, char** argv) {
       json[key + "_backward_ns"] = back;
     }
   }
-  std::string out = "{";
-  for (const auto& [k, v] : json) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "%s\"%s\": %.1f", out.size() > 1 ? ", " : "", k.c_str(), v);
-    out += buf;
-  }
-  std::printf("%s}\n", out.c_str());
+  svc::bench::print_json_line(json);
   return 0;
 }
