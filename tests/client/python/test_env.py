@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import tempfile
 import unittest
-from typing import Any, List, Optional
+from typing import Any, List
 
 import numpy as np
 
@@ -13,26 +13,16 @@ from svc_client._proto import pb
 from svc_client import (Connection, FailedPreconditionError, InvalidArgumentError,
                         ProtocolVersionError, ResetNeeded, SvcEnv, SvcError)
 
-from svc_testing import SPEC_INFO_KEYS, ServerProcess
+from svc_testing import SPEC_INFO_KEYS, ModuleServer
 
-SERVER: Optional[ServerProcess] = None
+SERVER = ModuleServer()
+setUpModule, tearDownModule = SERVER.start, SERVER.stop
 SMALL = dict(height=12, width=12)
 ROBOT_GRAY = 76  # SPEC.md: red (255, 0, 0) in BT.601 grey
 ROBOT_CELL = 5   # svc.proto: CELL_ROBOT
 
 
-def setUpModule() -> None:
-    global SERVER
-    SERVER = ServerProcess().start()
-
-
-def tearDownModule() -> None:
-    if SERVER is not None:
-        SERVER.close()
-
-
 def address() -> str:
-    assert SERVER is not None
     return SERVER.address
 
 

@@ -11,34 +11,24 @@ from __future__ import annotations
 import os
 import subprocess
 import unittest
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Tuple
 
 import numpy as np
 
 from svc_client import InvalidArgumentError, SvcEnv, SvcVectorEnv
 from svc_client._proto import pb
 
-from svc_testing import ServerProcess
+from svc_testing import ModuleServer
 
-SERVER: Optional[ServerProcess] = None
+SERVER = ModuleServer()
+setUpModule, tearDownModule = SERVER.start, SERVER.stop
 CONFIG = dict(height=20, width=17, generator="rooms", view_radius=4, max_steps=60,
               observation="memory", memory_levels=3)
 SHAPE = (6 * 3 + 2, 9, 9)
 STOP = 4
 
 
-def setUpModule() -> None:
-    global SERVER
-    SERVER = ServerProcess().start()
-
-
-def tearDownModule() -> None:
-    if SERVER is not None:
-        SERVER.close()
-
-
 def address() -> str:
-    assert SERVER is not None
     return SERVER.address
 
 

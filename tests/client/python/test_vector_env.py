@@ -3,32 +3,21 @@
 from __future__ import annotations
 
 import unittest
-from typing import Optional
 
 import numpy as np
 
 from svc_client import FailedPreconditionError, InvalidArgumentError, SvcEnv, SvcVectorEnv
 
-from svc_testing import SPEC_INFO_KEYS, ServerProcess
+from svc_testing import SPEC_INFO_KEYS, ModuleServer
 
-SERVER: Optional[ServerProcess] = None
+SERVER = ModuleServer()
+setUpModule, tearDownModule = SERVER.start, SERVER.stop
 # Bump walls and no STOP in the actions below: episodes end only where a test says.
 SHORT = dict(height=12, width=12, max_steps=3, collision="bump")
 UP, STOP = 0, 4
 
 
-def setUpModule() -> None:
-    global SERVER
-    SERVER = ServerProcess().start()
-
-
-def tearDownModule() -> None:
-    if SERVER is not None:
-        SERVER.close()
-
-
 def address() -> str:
-    assert SERVER is not None
     return SERVER.address
 
 
