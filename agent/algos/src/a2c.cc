@@ -61,13 +61,16 @@ void A2c::set_training_progress(double fraction) {
 void A2c::act(const Observations& observations, std::span<std::uint8_t> actions) {
   to_sparse_features(observations, features_, acting_, bumper_.sense(observations, features_));
   nn::Matrix logits = actor_.forward(acting_, nn::Mode::kInference);
-  if (mask_walls_)
-    for (int i = 0; i < observations.count; ++i)
-      mask_moves(logits, i, blocked_moves(observations[i], features_));
+  acting_blocked_.resize(static_cast<std::size_t>(observations.count));
+  for (int i = 0; i < observations.count; ++i) {
+    acting_blocked_[static_cast<std::size_t>(i)] = blocked_moves(observations[i], features_);
+    if (mask_walls_) mask_moves(logits, i, acting_blocked_[static_cast<std::size_t>(i)]);
+  }
   const nn::Matrix p = nn::softmax_columns(logits);
   for (int i = 0; i < observations.count; ++i) {
     actions[i] = choose_action(p, i, rng_, deterministic_);
-    if (p.rows() < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
+    const bool walled = acting_blocked_[static_cast<std::size_t>(i)] == 0xF;  // walled_in()
+    if (p.rows() < 5 && walled) actions[i] = kStopAction;
     bumper_.chose(i, actions[i]);
   }
 }
@@ -81,8 +84,10 @@ void A2c::observe(const Transition& t) {
   // acts on the next one.
   rollout_.add(acting_, t, features_, policy_actions_, reward_scale_,
                rollout_.steps() + 1 == n_steps_);
-  for (int i = 0; i < t.observations.count; ++i)
-    blocked_.push_back(mask_walls_ ? blocked_moves(t.observations[i], features_) : 0);
+  if (mask_walls_)
+    blocked_.insert(blocked_.end(), acting_blocked_.begin(), acting_blocked_.end());
+  else
+    blocked_.resize(blocked_.size() + static_cast<std::size_t>(t.observations.count), 0);
 }
 
 void A2c::learn() {

@@ -65,7 +65,9 @@ class A2c : public Agent {
   nn::SparseBatch acting_;  // act()'s input, reused from step to step
   BumperInput bumper_;
   OnPolicyRollout rollout_;
-  std::vector<std::uint8_t> blocked_;  // each sample's blocked_moves() (mask_walls)
+  // blocked_moves() of act()'s observations, one per copy, and of each sample of the rollout
+  // (all 0 without mask_walls).
+  std::vector<std::uint8_t> acting_blocked_, blocked_;
 };
 
 }  // namespace svc::agent
