@@ -80,6 +80,16 @@ int main(int argc, char** argv) {
   const SingleEnvFigures memory_runs =
       measure_single(memory_config, straight_runs(moves.size(), 8),
                      static_cast<std::uint64_t>(10'000'000 * scale), 1, "memory, straight runs");
+  // The compass searches the explored map after every move: its price, on the same walks.
+  svc::sim::Config compass_config = memory_config;
+  compass_config.memory_compass = 1;
+  const SingleEnvFigures compass =
+      measure_single(compass_config, moves, static_cast<std::uint64_t>(2'000'000 * scale),
+                     static_cast<int>(2'000 * scale) + 1, "memory + compass, random walk");
+  const SingleEnvFigures compass_runs =
+      measure_single(compass_config, straight_runs(moves.size(), 8),
+                     static_cast<std::uint64_t>(2'000'000 * scale), 1,
+                     "memory + compass, straight runs");
 
   // Vector environments; resets (next_step autoreset) included.
   std::string json_vec;
@@ -105,9 +115,10 @@ int main(int argc, char** argv) {
   (void)vec256;
   std::printf(
       "{\"steps_per_s\": %.0f, \"reset_us\": %.2f%s, \"memory_steps_per_s\": %.0f, "
-      "\"memory_reset_us\": %.2f, \"memory_runs_steps_per_s\": %.0f}\n",
+      "\"memory_reset_us\": %.2f, \"memory_runs_steps_per_s\": %.0f, "
+      "\"compass_steps_per_s\": %.0f, \"compass_runs_steps_per_s\": %.0f}\n",
       steps_per_s, reset_us, json_vec.c_str(), memory.steps_per_s, memory.reset_us,
-      memory_runs.steps_per_s);
+      memory_runs.steps_per_s, compass.steps_per_s, compass_runs.steps_per_s);
   return 0;
 }
 

@@ -97,6 +97,8 @@ const std::vector<Field>& field_table() {
        [](Config& c, std::string_view v) { c.observation = parse_observation(v); },
        [](const Config& c) { return std::string(to_string(c.observation)); }},
       int_field<&Config::memory_levels>("memory_levels", "memory observation: scales, 1..5"),
+      int_field<&Config::memory_compass>("memory_compass",
+                                         "memory observation: 1 adds the compass planes"),
       int_field<&Config::max_steps>("max_steps", "steps before truncation, >= 1"),
       {{"collision", "terminate or bump"},
        [](Config& c, std::string_view v) { c.collision = parse_collision(v); },
@@ -135,6 +137,7 @@ void Config::validate() const {
   require_range("view_radius", view_radius, 1, kMaxViewRadius);
   require_range("frames", frames, 1, kMaxFrames);
   require_range("memory_levels", memory_levels, 1, kMaxMemoryLevels);
+  require_range("memory_compass", memory_compass, 0, 1);
   require_range("max_steps", max_steps, 1, INT32_MAX);
   require_range("cell_px", cell_px, 1, kMaxCellPx);
   const std::pair<std::string_view, double> reals[] = {
@@ -180,8 +183,12 @@ const std::vector<Config::FieldInfo>& Config::fields() {
 std::vector<int> Config::observation_shape() const {
   const int side = view_side();
   if (observation == ObservationMode::kRgb) return {side, side, 3};
-  if (observation == ObservationMode::kMemory) return {6 * memory_levels + 2, side, side};
+  if (observation == ObservationMode::kMemory) return {memory_planes(), side, side};
   return {frames, side, side};
+}
+
+int Config::memory_planes() const {
+  return 6 * memory_levels + 2 + (memory_compass ? 10 : 0);
 }
 
 std::size_t Config::observation_size() const {

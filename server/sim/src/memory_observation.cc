@@ -7,6 +7,7 @@ namespace svc::sim {
 namespace {
 
 static_assert(kNumKnownKinds == 6, "Config::observation_shape() counts 6 planes a level");
+static_assert(MemoryObservation::kCompassPlanes == 10, "Config::memory_planes() counts 10");
 
 std::uint8_t saturate(std::uint32_t n) {
   return static_cast<std::uint8_t>(std::min<std::uint32_t>(n, 255));
@@ -18,6 +19,7 @@ MemoryObservation::MemoryObservation(const Config& config)
     : radius_(config.view_radius),
       side_(config.view_side()),
       level_size_(std::size_t(kNumKnownKinds) * side_ * side_),
+      with_compass_(config.memory_compass != 0),
       levels_(config.memory_levels),
       written_origin_(config.memory_levels) {}
 
@@ -74,6 +76,20 @@ void MemoryObservation::write(const World& world, std::uint8_t* obs, bool everyt
   if (everything || frontier != written_frontier_) std::memset(summaries + plane, frontier, plane);
   written_dirt_ = dirt;
   written_frontier_ = frontier;
+  if (!with_compass_) return;
+
+  // The map changes only where the robot goes: after a bump or STOP the bearings stand.
+  const std::size_t robot_index = explored_.robot_index();
+  if (!everything && robot_index == compass_robot_ && changes_.empty()) return;
+  compass_robot_ = robot_index;
+  compass_.update(explored_);
+  std::uint8_t* out = summaries + 2 * plane;
+  for (int t = 0; t < Compass::kNumTargets; ++t) {
+    const Compass::Bearing& b = compass_.bearing(static_cast<Compass::Target>(t));
+    for (int a = 0; a < 4; ++a, out += plane) std::memset(out, (b.moves >> a) & 1 ? 255 : 0, plane);
+    std::memset(out, saturate(b.distance), plane);
+    out += plane;
+  }
 }
 
 }  // namespace svc::sim

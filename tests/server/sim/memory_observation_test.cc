@@ -36,8 +36,12 @@ std::string first_difference(std::span<const std::uint8_t> got, std::span<const 
       s << "plane " << p << " (";
       if (p < 6 * levels) {
         s << "level " << p / 6 << " " << kKnownNames[p % 6];
-      } else {
+      } else if (p < 6 * levels + 2) {
         s << (p == 6 * levels ? "reachable dirt" : "frontier");
+      } else {
+        const int c = p - 6 * levels - 2;
+        s << "compass " << (c < 5 ? "dirt " : "frontier ") << (c % 5 == 4 ? "distance" : "move ")
+          << (c % 5 == 4 ? "" : std::to_string(c % 5));
       }
       s << ") row " << i % plane / side << " col " << i % side << ": got " << int(got[i])
         << ", want " << int(want[i]);
@@ -59,7 +63,8 @@ class Twin {
     memory_.reset();
     cells_.reset();
     const Config& c = memory_.config();
-    rebuilt_ = std::make_unique<RebuiltMemory>(c.height, c.width, c.view_radius, c.memory_levels);
+    rebuilt_ = std::make_unique<RebuiltMemory>(c.height, c.width, c.view_radius, c.memory_levels,
+                                               c.memory_compass != 0);
     rebuilt_->see(cells_.observation(), cells_.world().robot());
   }
 
@@ -271,6 +276,65 @@ TEST_CASE("memory equals the rebuilt map over random episodes", "[memory]") {
     INFO(c.height << "x" << c.width << " " << to_string(c.generator) << " radius " << c.radius
                   << " levels " << c.levels << " " << to_string(c.collision));
     check_episodes(config, seed++, c.episodes, c.steps, 300);
+  }
+}
+
+TEST_CASE("memory_compass adds ten planes: the way to the nearest known dirt and frontier",
+          "[memory][compass]") {
+  Config config = text_map_config(kCorridorMap);
+  config.observation = ObservationMode::kMemory;
+  config.memory_levels = 2;
+  config.memory_compass = 1;
+  CHECK(config.observation_shape() == std::vector<int>{6 * 2 + 12, 11, 11});
+  Env env(config, 1);
+  env.reset();
+  // From R at (1,1) the nearest dirt is two moves away, at (1,3) by RIGHT and at (3,1) by
+  // DOWN; the whole 8x8 map but its last row and column is in view.
+  const auto obs = env.observation();
+  auto byte = [&](int plane) { return obs[std::size_t(plane) * 121 + 60]; };
+  const int dirt = 6 * 2 + 2;
+  CHECK(byte(dirt + kUp) == 0);
+  CHECK(byte(dirt + kLeft) == 0);
+  CHECK(byte(dirt + kRight) == 255);
+  CHECK(byte(dirt + kDown) == 255);
+  CHECK(byte(dirt + 4) == 2);
+  config.memory_compass = 2;
+  CHECK_THROWS_AS(config.validate(), ConfigError);
+  try {
+    config.validate();
+  } catch (const ConfigError& e) {
+    CHECK(e.field() == "memory_compass");
+  }
+}
+
+TEST_CASE("the compass equals shortest paths searched backwards from every target",
+          "[memory][compass]") {
+  struct Case {
+    int height, width;
+    Generator generator;
+    int radius;
+    Collision collision;
+    int episodes, steps;
+  };
+  const Case cases[] = {
+      {8, 8, Generator::kPaper, 5, Collision::kBump, 6, 150},
+      {13, 21, Generator::kRooms, 2, Collision::kTerminate, 10, 200},
+      {16, 16, Generator::kPaper, 1, Collision::kBump, 4, 400},
+      {37, 37, Generator::kRooms, 3, Collision::kBump, 2, 600},
+      {64, 64, Generator::kPaper, 5, Collision::kBump, 2, 800},
+  };
+  std::uint64_t seed = 101;
+  for (const Case& c : cases) {
+    Config config;
+    config.height = c.height;
+    config.width = c.width;
+    config.generator = c.generator;
+    config.view_radius = c.radius;
+    config.memory_levels = 3;
+    config.memory_compass = 1;
+    config.collision = c.collision;
+    INFO(c.height << "x" << c.width << " " << to_string(c.generator) << " radius " << c.radius);
+    check_episodes(config, seed++, c.episodes, c.steps, 400);
   }
 }
 

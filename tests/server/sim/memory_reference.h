@@ -29,11 +29,12 @@ inline constexpr const char* kCorridorMap =
 
 class RebuiltMemory {
  public:
-  RebuiltMemory(int height, int width, int radius, int levels)
+  RebuiltMemory(int height, int width, int radius, int levels, bool compass = false)
       : height_(height),
         width_(width),
         radius_(radius),
         levels_(levels),
+        compass_(compass),
         kinds_(std::size_t(height + 2 * radius) * (width + 2 * radius), Known::kUnknown) {}
 
   // One window of the cells observation (frames 1), centred on the robot at `robot`.
@@ -71,9 +72,7 @@ class RebuiltMemory {
       queue.pop_front();
       out.cells.push_back(p);
       if (at(p.row, p.col) == Known::kDirt) ++out.dirt;
-      const Position next[4] = {
-          {p.row - 1, p.col}, {p.row + 1, p.col}, {p.row, p.col - 1}, {p.row, p.col + 1}};
-      for (Position n : next) {
+      for (Position n : neighbours(p)) {
         const Known k = at(n.row, n.col);
         if (k == Known::kUnknown) {
           char& f = front[index(n.row, n.col)];
@@ -88,11 +87,57 @@ class RebuiltMemory {
     return out;
   }
 
-  // The whole observation, uint8[6 L + 2][K][K], for the robot at `robot`.
+  // Moves from every known passable cell to the nearest target, by a breadth-first search
+  // backwards from all targets at once: known DIRT cells (0 moves away from themselves) or
+  // UNKNOWN cells (the frontier; a path into one ends there). -1: none reachable.
+  std::vector<int> distances_to(Known target) const {
+    std::vector<int> d(kinds_.size(), -1);
+    std::deque<Position> queue;
+    for (int row = -radius_; row < height_ + radius_; ++row)
+      for (int col = -radius_; col < width_ + radius_; ++col)
+        if (at(row, col) == target) {
+          d[index(row, col)] = 0;
+          queue.push_back({row, col});
+        }
+    while (!queue.empty()) {
+      const Position p = queue.front();
+      queue.pop_front();
+      for (Position n : neighbours(p)) {
+        const Known k = at(n.row, n.col);
+        if (k == Known::kUnknown || k == Known::kWall || d[index(n.row, n.col)] >= 0) continue;
+        d[index(n.row, n.col)] = d[index(p.row, p.col)] + 1;
+        queue.push_back(n);
+      }
+    }
+    return d;
+  }
+
+  // The compass's five planes for one target: for UP LEFT RIGHT DOWN 255 when the neighbour
+  // is passable and one move nearer, then the robot's distance (saturated), 0 for none.
+  std::array<std::uint8_t, 5> bearing(Position robot, Known target) const {
+    std::array<std::uint8_t, 5> out{};
+    const std::vector<int> d = distances_to(target);
+    const int here = d[index(robot.row, robot.col)];
+    if (here <= 0) return out;
+    const Position moves[4] = {{robot.row - 1, robot.col},
+                               {robot.row, robot.col - 1},
+                               {robot.row, robot.col + 1},
+                               {robot.row + 1, robot.col}};
+    for (int a = 0; a < 4; ++a) {
+      const Known k = at(moves[a].row, moves[a].col);
+      if (k != Known::kUnknown && k != Known::kWall &&
+          d[index(moves[a].row, moves[a].col)] == here - 1)
+        out[a] = 255;
+    }
+    out[4] = static_cast<std::uint8_t>(std::min(here, 255));
+    return out;
+  }
+
+  // The whole observation, uint8[6 L + 2 (+ 10)][K][K], for the robot at `robot`.
   std::vector<std::uint8_t> observation(Position robot) const {
     const int side = 2 * radius_ + 1;
     const std::size_t plane = std::size_t(side) * side;
-    std::vector<std::uint8_t> out(plane * (6 * levels_ + 2), 0);
+    std::vector<std::uint8_t> out(plane * (6 * levels_ + 2 + (compass_ ? 10 : 0)), 0);
     int s = 1;
     for (int l = 0; l < levels_; ++l, s *= 3) {
       // Block (i, j) holds rows i*s .. i*s+s-1; the crop's top-left block is the robot's
@@ -128,7 +173,21 @@ class RebuiltMemory {
       out[6 * levels_ * plane + i] = static_cast<std::uint8_t>(std::min(r.dirt, 255));
       out[(6 * levels_ + 1) * plane + i] = static_cast<std::uint8_t>(std::min(r.frontier, 255));
     }
+    if (compass_) {
+      std::size_t p = 6 * levels_ + 2;
+      for (Known target : {Known::kDirt, Known::kUnknown}) {
+        for (std::uint8_t byte : bearing(robot, target)) {
+          std::fill_n(out.begin() + std::ptrdiff_t(p * plane), plane, byte);
+          ++p;
+        }
+      }
+    }
     return out;
+  }
+
+  static std::array<Position, 4> neighbours(Position p) {
+    return {Position{p.row - 1, p.col}, Position{p.row + 1, p.col}, Position{p.row, p.col - 1},
+            Position{p.row, p.col + 1}};
   }
 
   static int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
@@ -140,6 +199,7 @@ class RebuiltMemory {
   Known& at_mut(int row, int col) { return kinds_[index(row, col)]; }
 
   int height_, width_, radius_, levels_;
+  bool compass_;
   std::vector<Known> kinds_;
 };
 

@@ -39,6 +39,7 @@ struct Config {
   int frames = 4;       // stacked frames, oldest first (not memory: it has no frames)
   ObservationMode observation = ObservationMode::kGray;
   int memory_levels = 4;  // memory observation: scales 3^0 .. 3^(L-1), 1..kMaxMemoryLevels
+  int memory_compass = 0;  // memory observation: 1 adds the compass planes (compass.h)
 
   // Episode
   int max_steps = 20000;  // truncation
@@ -75,10 +76,12 @@ struct Config {
 
   int view_side() const { return 2 * view_radius + 1; }
   // Shape of one observation, C order: [frames, side, side], [side, side, 3] or, for memory,
-  // [6 memory_levels + 2, side, side].
+  // [6 memory_levels + 2 (+ 10 with memory_compass), side, side].
   std::vector<int> observation_shape() const;
   std::size_t observation_size() const;
   int observation_high() const;  // the largest Cell for cells, else 255
+  // Memory observation: planes of the explored map's levels, summaries and compass.
+  int memory_planes() const;
 };
 
 std::string_view to_string(Generator g);

@@ -71,6 +71,8 @@ class ExploredMap {
   // World's padded layout, the same indices as World::padded_cells().
   int pad() const { return pad_; }
   int stride() const { return stride_; }
+  std::span<const Known> padded_kinds() const { return kinds_; }
+  std::size_t robot_index() const { return robot_; }
 
  private:
   enum Flag : std::uint8_t { kReachable = 1, kFrontier = 2 };

@@ -6,6 +6,9 @@
 // cells (lattice anchored at map cell (0,0)) centred on the block holding the robot; a byte is
 // ceil(255 n / s^2), n the block's cells of that kind. Level 0 is the window, one-hot 0/255.
 // Plane 6 L is min(255, reachable known dirt) everywhere, plane 6 L + 1 min(255, frontier).
+// With memory_compass, ten constant planes follow, five per target of compass.h (dirt, then
+// frontier): 255 or 0 for each move UP LEFT RIGHT DOWN that starts a shortest known path to
+// the nearest such target, then min(255, its distance in moves), 0 when there is none.
 // Everything is kept incrementally, so a step costs the few cells it changes plus the crops.
 #pragma once
 
@@ -13,6 +16,7 @@
 #include <vector>
 
 #include "svc/sim/block_grid.h"
+#include "svc/sim/compass.h"
 #include "svc/sim/config.h"
 #include "svc/sim/explored_map.h"
 #include "svc/sim/world.h"
@@ -30,6 +34,7 @@ class MemoryObservation {
   void push(const World& world, std::uint8_t* obs);
 
   const ExploredMap& explored() const { return explored_; }
+  static constexpr int kCompassPlanes = 5 * Compass::kNumTargets;
 
  private:
   void apply_changes();
@@ -38,6 +43,8 @@ class MemoryObservation {
   int radius_, side_;
   std::size_t level_size_;  // kNumKnownKinds * side^2 bytes
   ExploredMap explored_;
+  bool with_compass_;
+  Compass compass_;
   std::vector<BlockGrid> levels_;
   // This step's changes of the explored map, in map coordinates.
   struct CellChange {
@@ -48,6 +55,7 @@ class MemoryObservation {
   // What the buffer holds: each level's crop origin and the two summaries' values.
   std::vector<BlockGrid::Origin> written_origin_;
   std::uint8_t written_dirt_ = 0, written_frontier_ = 0;
+  std::size_t compass_robot_ = 0;  // where the robot was when the compass last looked
 };
 
 }  // namespace svc::sim
