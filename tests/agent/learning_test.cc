@@ -127,3 +127,65 @@ TEST_CASE("a2c resumed halfway learns as well as the same run left alone", "[lea
   REQUIRE(continued >= left_alone - 0.1);
   REQUIRE(continued >= random + kMargin);
 }
+
+// Issue 10's small full task: 16 x 16 paper maps under SPEC's defaults (a wall ends the
+// episode, 20000 steps), STOP allowed. The same a2c with the same budget, once on the window
+// only (the grey frames) and once on the memory observation with the compass, evaluated on
+// the same held-out maps. With moves into walls masked, the window-only agent never dies at a
+// wall and STOPs in every episode, but it cannot know when nothing is left, so it STOPs early;
+// "stops more often" is therefore counted as STOPs with the map done (at least 95 % of the
+// dirt cleaned; some dirt is walled in). Measured at 600k steps on validation seeds
+// 5000000 + k (500k: window 0.779 of the dirt and no done STOP in 64, memory 0.910 and 45 %).
+TEST_CASE("a2c with the explored map cleans clearly more and stops done more often",
+          "[learning]") {
+  test::LocalServer server;
+  struct Outcome {
+    double dirt_cleaned = 0, done_stops = 0;
+  };
+  auto train_and_evaluate = [&](bool memory) {
+    RunOptions o = server.options("a2c");
+    o.config.set_height(16);
+    o.config.set_width(16);
+    o.config.set_max_steps(20000);
+    o.config.set_collision(svc::v1::COLLISION_TERMINATE);
+    if (memory) {
+      o.config.set_observation(svc::v1::OBSERVATION_MODE_MEMORY);
+      o.config.set_memory_compass(1);
+    }
+    for (const char* p : {"with_stop=1", "n_steps=16", "gae_lambda=0.95", "ent_coef=0.02",
+                          "lr_decay=1"})
+      o.parameters.set(p);
+    o.envs = 16;
+    o.seed = 1;
+    o.steps = 600000;
+    o.save = (std::filesystem::temp_directory_path() /
+              ("svc_learning_memory" + std::to_string(memory) + "_" +
+               std::to_string(::getpid()) + ".ckpt"))
+                 .string();
+    std::ostringstream out;
+    run_train(o, out);
+    RunOptions e = o;
+    e.load = o.save;
+    e.episodes = kEpisodes;
+    e.seed = kHeldOutSeed;
+    const std::vector<EpisodeResult> results = run_eval(e, out);
+    std::filesystem::remove(o.save);
+    UNSCOPED_INFO(out.str());
+    Outcome r;
+    r.dirt_cleaned = mean_metric(results, "dirt_cleaned");
+    for (const EpisodeResult& x : results) {
+      const bool stopped = x.info.steps < 20000 && x.info.collisions == 0;
+      if (stopped && x.info.dirt_cleaned >= 0.95) r.done_stops += 1.0 / results.size();
+    }
+    return r;
+  };
+  const Outcome window = train_and_evaluate(false);
+  const Outcome memory = train_and_evaluate(true);
+  std::printf(
+      "learning a2c 16x16 full task, 600k steps: window dirt_cleaned %.3f, done STOPs %.2f; "
+      "memory + compass %.3f, %.2f\n",
+      window.dirt_cleaned, window.done_stops, memory.dirt_cleaned, memory.done_stops);
+  CAPTURE(window.dirt_cleaned, window.done_stops, memory.dirt_cleaned, memory.done_stops);
+  REQUIRE(memory.dirt_cleaned >= window.dirt_cleaned + 0.08);
+  REQUIRE(memory.done_stops >= window.done_stops + 0.25);
+}

@@ -30,8 +30,11 @@ constexpr int kCoarseKinds[] = {v1::MEMORY_KIND_UNKNOWN, v1::MEMORY_KIND_WALL,
                                 v1::MEMORY_KIND_DIRT};
 constexpr int kSummaries = 4;
 
+constexpr int kCompassInputs = 10;
+
 int memory_fine_inputs(const FeatureSpec& s) {
-  return kMemoryKinds * s.frame_cells + (s.bumper ? 4 : 0) + kSummaries;
+  return kMemoryKinds * s.frame_cells + (s.bumper ? 4 : 0) + kSummaries +
+         (s.compass ? kCompassInputs : 0);
 }
 
 void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::SparseBatch& out,
@@ -56,6 +59,18 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
   if (dirt) out.add(next + 2, static_cast<nn::Scalar>(std::log1p(dirt) * scale));
   if (frontier) out.add(next + 3, static_cast<nn::Scalar>(std::log1p(frontier) * scale));
   next += kSummaries;
+  if (s.compass) {
+    // Five constant planes per target: four moves (0 or 255), then the distance.
+    const std::uint8_t* c = obs.data() + static_cast<std::size_t>(kMemoryKinds * s.levels + 2) * plane;
+    for (int target = 0; target < 2; ++target) {
+      for (int move = 0; move < 4; ++move)
+        if (c[static_cast<std::size_t>(5 * target + move) * plane]) out.add(next + 4 * target + move);
+      const int distance = c[static_cast<std::size_t>(5 * target + 4) * plane];
+      if (distance)
+        out.add(next + 8 + target, static_cast<nn::Scalar>(std::log1p(distance) * scale));
+    }
+    next += kCompassInputs;
+  }
   // Levels 1..: the coarse part.
   constexpr nn::Scalar kByte = nn::Scalar(1) / nn::Scalar(255);
   for (int level = 1; level < s.levels; ++level) {

@@ -47,9 +47,13 @@ inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int defa
     f.frames = f.frames_used = 1;
     f.frame_cells = static_cast<int>(shape[1] * shape[2]);
     f.side = static_cast<int>(shape[2]);
-    f.levels = (static_cast<int>(shape[0]) - 2) / 6;
-    if (f.levels < 1 || static_cast<int>(shape[0]) != 6 * f.levels + 2)
-      throw std::invalid_argument("memory observation: expected 6 x levels + 2 planes");
+    f.compass = spec.config().memory_compass() != 0;
+    const int extra = 2 + (f.compass ? 10 : 0);
+    f.levels = (static_cast<int>(shape[0]) - extra) / 6;
+    if (f.levels < 1 || static_cast<int>(shape[0]) != 6 * f.levels + extra)
+      throw std::invalid_argument(f.compass
+                                      ? "memory observation: expected 6 x levels + 12 planes"
+                                      : "memory observation: expected 6 x levels + 2 planes");
     return f;
   }
   f.frames = static_cast<int>(shape[0]);

@@ -10,7 +10,8 @@
 // kMemory: the memory observation (svc.proto, OBSERVATION_MODE_MEMORY) in two parts. The fine
 //   part: level 0 (the window) as six 0/1 inputs per cell, the bumper (below) and the two
 //   summaries - reachable known dirt d and frontier f - as [d = 0], [f = 0], ln(1+d)/ln 256
-//   and ln(1+f)/ln 256. The coarse part: the UNKNOWN, WALL and DIRT planes of levels 1.. as
+//   and ln(1+f)/ln 256; with the compass (memory_compass=1), its eight move bits and both
+//   distances as ln(1+d)/ln 256. The coarse part: the UNKNOWN, WALL and DIRT planes of levels 1.. as
 //   byte/255 (where there is dirt, what is left to explore, and what stands in the way; the
 //   other kinds follow from them). The fine part is sparse and rich, the coarse part dense:
 //   split() is where the second begins, for a first layer that treats them apart.
@@ -34,6 +35,7 @@ struct FeatureSpec {
   int side = 11;          // of one frame: 2 x view_radius + 1
   int frames_used = 4;    // one-hot: the newest frames encoded
   int levels = 0;         // memory: the observation's levels
+  bool compass = false;   // memory: the ten compass planes follow the summaries
   // Four more inputs, the robot's bumper - "the move I tried last hit a wall" - one for each
   // move (bumped_move below); one-hot and memory encodings.
   bool bumper = false;
