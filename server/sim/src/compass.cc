@@ -8,6 +8,12 @@ namespace svc::sim {
 void Compass::update(const ExploredMap& map) {
   bearings_ = {};
   bool want[kNumTargets] = {map.reachable_dirt() > 0, map.frontier() > 0};
+  // Around heavy dirt if possible (entering it costs), through it if that is the only way.
+  search(map, want, false);
+  search(map, want, true);
+}
+
+void Compass::search(const ExploredMap& map, bool want[kNumTargets], bool through_heavy) {
   if (!want[kDirt] && !want[kFrontier]) return;
 
   const std::span<const Known> kinds = map.padded_kinds();
@@ -41,7 +47,7 @@ void Compass::update(const ExploredMap& map) {
           found[kFrontier] |= moves;
           continue;
         }
-        if (kind == Known::kWall) continue;
+        if (kind == Known::kWall || (kind == Known::kHeavyDirt && !through_heavy)) continue;
         if (stamp_[n] != search) {
           stamp_[n] = search;
           distance_[n] = distance;

@@ -90,7 +90,7 @@ class RebuiltMemory {
   // Moves from every known passable cell to the nearest target, by a breadth-first search
   // backwards from all targets at once: known DIRT cells (0 moves away from themselves) or
   // UNKNOWN cells (the frontier; a path into one ends there). -1: none reachable.
-  std::vector<int> distances_to(Known target) const {
+  std::vector<int> distances_to(Known target, bool through_heavy) const {
     std::vector<int> d(kinds_.size(), -1);
     std::deque<Position> queue;
     for (int row = -radius_; row < height_ + radius_; ++row)
@@ -105,6 +105,7 @@ class RebuiltMemory {
       for (Position n : neighbours(p)) {
         const Known k = at(n.row, n.col);
         if (k == Known::kUnknown || k == Known::kWall || d[index(n.row, n.col)] >= 0) continue;
+        if (k == Known::kHeavyDirt && !through_heavy) continue;
         d[index(n.row, n.col)] = d[index(p.row, p.col)] + 1;
         queue.push_back(n);
       }
@@ -114,9 +115,15 @@ class RebuiltMemory {
 
   // The compass's five planes for one target: for UP LEFT RIGHT DOWN 255 when the neighbour
   // is passable and one move nearer, then the robot's distance (saturated), 0 for none.
+  // Paths avoid heavy dirt unless there is no other.
   std::array<std::uint8_t, 5> bearing(Position robot, Known target) const {
     std::array<std::uint8_t, 5> out{};
-    const std::vector<int> d = distances_to(target);
+    std::vector<int> d = distances_to(target, false);
+    bool through_heavy = false;
+    if (d[index(robot.row, robot.col)] <= 0) {
+      d = distances_to(target, true);
+      through_heavy = true;
+    }
     const int here = d[index(robot.row, robot.col)];
     if (here <= 0) return out;
     const Position moves[4] = {{robot.row - 1, robot.col},
@@ -126,6 +133,7 @@ class RebuiltMemory {
     for (int a = 0; a < 4; ++a) {
       const Known k = at(moves[a].row, moves[a].col);
       if (k != Known::kUnknown && k != Known::kWall &&
+          (through_heavy || k != Known::kHeavyDirt) &&
           d[index(moves[a].row, moves[a].col)] == here - 1)
         out[a] = 255;
     }

@@ -33,7 +33,8 @@
 //   reward_scale 0.1   rewards are multiplied by it for learning only (a2c.h: a wall or STOP
 //                      costs -1 per dirt cell left)
 //   hidden1 256, hidden2 64 (coarse_hidden 64 for the memory input), with_stop 0, bumper 0,
-//   frames 1           as a2c
+//   frames 1, mask_walls 1   as a2c (mask_walls: a move into a wall the window shows beside
+//                      the robot gets probability 0, when acting and in every minibatch)
 #pragma once
 
 #include <vector>
@@ -74,7 +75,7 @@ class Ppo : public Agent {
   int n_steps_, epochs_, minibatches_, policy_actions_ = 4;
   double gamma_, gae_lambda_, clip_, vf_clip_, vf_coef_, ent_coef_, max_grad_norm_;
   double reward_scale_, target_kl_, lr_;
-  bool lr_decay_, normalize_advantage_;
+  bool lr_decay_, normalize_advantage_, mask_walls_;
   nn::Sequential actor_, critic_;
   nn::Adam optimizer_;
   nn::Rng rng_;
@@ -86,9 +87,11 @@ class Ppo : public Agent {
   // the log-probability of its action under the weights that chose it.
   nn::SparseBatch acting_;
   std::vector<nn::Scalar> acting_log_probs_;
+  std::vector<std::uint8_t> acting_blocked_;  // act()'s blocked_moves(), per copy
   BumperInput bumper_;
   OnPolicyRollout rollout_;
   std::vector<nn::Scalar> log_probs_;  // the behaviour policy's, per sample of the rollout
+  std::vector<std::uint8_t> blocked_;  // the moves masked, per sample (all 0 without the mask)
   std::vector<int> order_;             // the rollout's samples, shuffled for each epoch
 };
 

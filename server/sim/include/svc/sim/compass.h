@@ -4,8 +4,9 @@
 // map's two counts say that something is left; the compass says where, so a policy can walk
 // to dirt it saw a thousand steps ago without keeping the map in its own weights.
 //
-// Passable is what ExploredMap counts as reachable: known and not wall (heavy dirt included,
-// as it is no obstacle, only a cost). Distances are in moves; a path to a frontier cell ends
+// Paths keep off heavy dirt (entering it costs as much as a dirt cell earns) and go through
+// it only when a target can be reached no other way: known cells that are not wall, as
+// ExploredMap counts them reachable. Distances are in moves; a path to a frontier cell ends
 // with the move into it, which the robot will have seen before it gets there (an unknown cell
 // is always outside the window).
 #pragma once
@@ -34,6 +35,9 @@ class Compass {
   const Bearing& bearing(Target t) const { return bearings_[t]; }
 
  private:
+  // One breadth-first search for the targets still wanted; found ones are no longer wanted.
+  void search(const ExploredMap& map, bool want[kNumTargets], bool through_heavy);
+
   std::array<Bearing, kNumTargets> bearings_{};
   // Per padded cell: the search that reached it (to avoid clearing), at what distance, and
   // the first moves of the shortest paths to it.
