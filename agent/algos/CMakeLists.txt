@@ -7,6 +7,7 @@ add_library(svc_agents STATIC
   src/registry.cc
   src/builtin_agents.cc
   src/random_agent.cc
+  src/compass_agent.cc
   src/replay_memory.cc
   src/svc_a2c_networks.cc
   src/svc_a2c.cc

@@ -21,6 +21,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The compass agent needs the memory observation with its compass; the others take the
+// fixture's default observation.
+void observation_for(const std::string& algo, RunOptions& o) {
+  if (algo != "compass") return;
+  o.config.set_observation(svc::v1::OBSERVATION_MODE_MEMORY);
+  o.config.set_memory_compass(1);
+}
+
 std::string temp_path(const std::string& name) {
   return (fs::temp_directory_path() / ("svc_agent_test_" + std::to_string(::getpid()) + "_" + name))
       .string();
@@ -39,6 +47,7 @@ TEST_CASE("Every agent trains and evaluates against a real server") {
       o.save = temp_path(algo + ".ckpt");
       o.log = temp_path(algo + ".csv");
       if (algo == "svc-a2c") o.parameters.set("warmup=64");
+      observation_for(algo, o);
       std::ostringstream out;
       const Progress p = run_train(o, out);
       REQUIRE(p.steps >= 600);
@@ -49,6 +58,7 @@ TEST_CASE("Every agent trains and evaluates against a real server") {
       REQUIRE(header.find("steps_per_s") != std::string::npos);
 
       RunOptions e = server.options(algo);
+      observation_for(algo, e);
       e.load = o.save;
       e.episodes = 5;
       e.envs = 2;
@@ -79,6 +89,29 @@ TEST_CASE("Every agent trains and evaluates against a real server") {
   }
 }
 
+TEST_CASE("compass cleans a map to the end and STOPs; without its compass it is a clear error") {
+  test::LocalServer server;
+  RunOptions e = server.options("compass");
+  observation_for("compass", e);
+  e.config.set_height(16);
+  e.config.set_width(16);
+  e.config.set_max_steps(20000);
+  e.config.set_collision(svc::v1::COLLISION_TERMINATE);
+  e.episodes = 8;
+  e.envs = 4;
+  e.seed = 600;
+  std::ostringstream out;
+  for (const EpisodeResult& r : run_eval(e, out)) {
+    INFO("seed " << r.seed);
+    CHECK(r.info.collisions == 0);
+    CHECK(r.info.steps < 20000);  // ended by its STOP
+    CHECK(r.info.dirt_cleaned > 0.9);
+  }
+  RunOptions plain = server.options("compass");
+  plain.episodes = 1;
+  CHECK_THROWS_WITH(run_eval(plain, out), Catch::Contains("memory_compass=1"));
+}
+
 TEST_CASE("Evaluation is reproducible: same seed, same episodes") {
   test::LocalServer server;
   RunOptions e = server.options("random");
@@ -99,6 +132,7 @@ TEST_CASE("eval --record films the evaluated episode for every agent") {
   for (const auto& algo : default_registry().names()) {
     DYNAMIC_SECTION(algo) {
       RunOptions e = server.options(algo);
+      observation_for(algo, e);
       e.episodes = 1;
       e.seed = 500;
       e.record = temp_path(algo + ".gif");

@@ -1,5 +1,6 @@
 #include "greedy_agent.h"
 #include "svc/agent/a2c.h"
+#include "svc/agent/compass_agent.h"
 #include "svc/agent/ppo.h"
 #include "svc/agent/random_agent.h"
 #include "svc/agent/registry.h"
@@ -19,6 +20,8 @@ void register_builtin_agents(Registry& r) {
         [](AgentOptions& o) { return std::make_unique<A2c>(o); });
   r.add("ppo", "proximal policy optimisation, clipped objective (Schulman et al. 2017)",
         [](AgentOptions& o) { return std::make_unique<Ppo>(o); });
+  r.add("compass", "follows the memory observation's compass: nearest known dirt, then frontier",
+        [](AgentOptions& o) { return std::make_unique<CompassAgent>(o); });
   r.add("greedy", "BFS to the nearest seen dirt, then the nearest frontier (agent/planner)",
         [](AgentOptions& o) { return std::make_unique<GreedyAgent>(o); });
 }

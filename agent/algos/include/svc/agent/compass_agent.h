@@ -1,0 +1,25 @@
+// What the memory observation's compass alone is worth, with no learning: a move that starts
+// a shortest known path to the nearest known dirt (uniform among them), else one to the
+// nearest frontier, else STOP. The learners on the compass are measured against it: a learner
+// that only learned to follow the compass cleans as this does.
+#pragma once
+
+#include "svc/agent/agent.h"
+#include "svc/agent/registry.h"
+#include "svc/nn/rng.h"
+
+namespace svc::agent {
+
+class CompassAgent : public Agent {
+ public:
+  // std::invalid_argument unless the observation is the memory one with memory_compass=1.
+  explicit CompassAgent(AgentOptions& options);
+  std::string_view algorithm() const override { return "compass"; }
+  void act(const Observations& observations, std::span<std::uint8_t> actions) override;
+
+ private:
+  nn::Rng rng_;
+  std::size_t compass_offset_ = 0, plane_ = 0;  // bytes: the first compass plane, one plane
+};
+
+}  // namespace svc::agent
