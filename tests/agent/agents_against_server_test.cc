@@ -89,6 +89,37 @@ TEST_CASE("Every agent trains and evaluates against a real server") {
   }
 }
 
+TEST_CASE("Every learner trains and acts on the memory observation, one level or four, with or "
+          "without the compass") {
+  test::LocalServer server;
+  for (const std::string algo : {"a2c", "ppo", "reinforce", "svc-a2c"}) {
+    for (const int levels : {1, 4}) {
+      for (const int compass : {0, 1}) {
+        DYNAMIC_SECTION(algo << " levels " << levels << " compass " << compass) {
+          RunOptions o = server.options(algo);
+          o.config.set_observation(svc::v1::OBSERVATION_MODE_MEMORY);
+          o.config.set_memory_levels(levels);
+          o.config.set_memory_compass(compass);
+          o.config.set_collision(svc::v1::COLLISION_TERMINATE);
+          o.parameters.set("with_stop=1");
+          if (algo == "svc-a2c") o.parameters.set("warmup=64");
+          o.envs = 2;
+          o.steps = 300;
+          o.save = temp_path(algo + "_memory.ckpt");
+          std::ostringstream out;
+          REQUIRE(run_train(o, out).steps >= 300);
+          RunOptions e = o;
+          e.load = o.save;
+          e.episodes = 2;
+          const auto results = run_eval(e, out);
+          REQUIRE(results.size() == 2);
+          fs::remove(o.save);
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("compass cleans a map to the end and STOPs; without its compass it is a clear error") {
   test::LocalServer server;
   RunOptions e = server.options("compass");
