@@ -13,7 +13,7 @@ from .report import STOP_METRIC, summary_metrics  # noqa: E402
 # One colour per agent, the same in every panel; learning agents in the paper's order.
 AGENT_COLOURS = {
     "random": "#9e9e9e", "greedy": "#333333", "reinforce": "#1f77b4", "svc-a2c": "#d62728",
-    "a2c": "#2ca02c",
+    "a2c": "#2ca02c", "compass": "#9467bd", "ppo": "#ff7f0e",
 }
 _TITLES = {
     "return": "return", "dirt_cleaned": "dirt cleaned (share)", "efficiency":

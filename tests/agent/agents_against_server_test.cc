@@ -143,6 +143,35 @@ TEST_CASE("compass cleans a map to the end and STOPs; without its compass it is 
   CHECK_THROWS_WITH(run_eval(plain, out), Catch::Contains("memory_compass=1"));
 }
 
+// Residual policy learning: an untrained a2c starts near the compass agent it is a residual
+// over (its policy head starts near uniform, so the prior decides), and without the
+// compass the parameter is a clear error.
+TEST_CASE("a2c's compass_prior starts it where the compass agent is") {
+  test::LocalServer server;
+  RunOptions e = server.options("a2c");
+  observation_for("compass", e);
+  e.config.set_height(16);
+  e.config.set_width(16);
+  e.config.set_max_steps(20000);
+  e.config.set_collision(svc::v1::COLLISION_TERMINATE);
+  e.parameters.set("with_stop=1");
+  e.parameters.set("compass_prior=6");
+  e.episodes = 8;
+  e.envs = 4;
+  e.seed = 600;
+  std::ostringstream out;
+  const auto results = run_eval(e, out);
+  CHECK(mean_metric(results, "dirt_cleaned") > 0.8);
+  for (const EpisodeResult& r : results) CHECK(r.info.collisions == 0);
+  e.parameters.set("compass_prior=0");
+  CHECK(mean_metric(run_eval(e, out), "dirt_cleaned") < 0.5);  // untrained, no prior
+
+  RunOptions plain = server.options("a2c");
+  plain.parameters.set("compass_prior=3");
+  plain.episodes = 1;
+  CHECK_THROWS_WITH(run_eval(plain, out), Catch::Contains("memory_compass=1"));
+}
+
 TEST_CASE("Evaluation is reproducible: same seed, same episodes") {
   test::LocalServer server;
   RunOptions e = server.options("random");

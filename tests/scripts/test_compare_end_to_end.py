@@ -17,6 +17,8 @@ sys.path.insert(0, HERE)
 from check_outputs import check_outputs  # noqa: E402
 
 AGENTS = ["random", "greedy", "reinforce", "svc-a2c", "a2c"]
+# The full task adds the compass follower, a baseline on the learners' observation.
+FULL_AGENTS = ["random", "greedy", "compass", "reinforce", "svc-a2c", "a2c"]
 BUILD, OUT = sys.argv[1], sys.argv[2]
 EPISODES = 4
 
@@ -50,8 +52,9 @@ class EndToEnd(unittest.TestCase):
              "--film-steps", "20", "--deterministic"],
             capture_output=True, text=True, timeout=600)
         self.assertEqual(r.returncode, 0, r.stdout[-4000:] + r.stderr[-4000:])
-        films = [a for a in AGENTS if os.path.exists(os.path.join(out, f"episode_{a}.gif"))]
-        check_outputs(self, out, AGENTS, EPISODES, films=films, extra_columns=["stopped"])
+        films = [a for a in FULL_AGENTS
+                 if os.path.exists(os.path.join(out, f"episode_{a}.gif"))]
+        check_outputs(self, out, FULL_AGENTS, EPISODES, films=films, extra_columns=["stopped"])
 
         lines = r.stdout.splitlines()
         for a in ("reinforce", "svc-a2c", "a2c"):
@@ -78,6 +81,7 @@ class EndToEnd(unittest.TestCase):
         evals = {x.split(":")[1].split()[-1]: x for x in lines
                  if re.match(r"compare_agents: eval \S+: /", x)}
         self.assertIn("--set observation=memory", evals["a2c"])
+        self.assertIn("--set memory_compass=1", evals["compass"])
         self.assertNotIn("observation=memory", evals["greedy"])
 
         with open(os.path.join(out, "compare.md")) as f:

@@ -35,6 +35,7 @@ A2c::A2c(AgentOptions& o)
       max_grad_norm_(o.parameters.number("max_grad_norm", 0.5)),
       reward_scale_(o.parameters.number("reward_scale", 0.1)),
       lr_(o.parameters.number("lr", 7e-4)),
+      compass_prior_(o.parameters.number("compass_prior", 0.0)),
       lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
       mask_walls_(o.parameters.integer("mask_walls", 1) != 0),
       optimizer_({.learning_rate = lr_,
@@ -51,6 +52,11 @@ A2c::A2c(AgentOptions& o)
   if (n_steps_ < 1) throw std::invalid_argument("a2c: n_steps must be at least 1");
   if (gae_lambda_ < 0 || gae_lambda_ > 1)
     throw std::invalid_argument("a2c: gae_lambda must be between 0 and 1");
+  if (compass_prior_ < 0) throw std::invalid_argument("a2c: compass_prior must not be negative");
+  if (compass_prior_ > 0 && !features_.compass)
+    throw std::invalid_argument(
+        "a2c: compass_prior needs the memory observation's compass (--set observation=memory "
+        "--set memory_compass=1)");
 }
 
 void A2c::set_training_progress(double fraction) {
@@ -62,9 +68,15 @@ void A2c::act(const Observations& observations, std::span<std::uint8_t> actions)
   to_sparse_features(observations, features_, acting_, bumper_.sense(observations, features_));
   nn::Matrix logits = actor_.forward(acting_, nn::Mode::kInference);
   acting_blocked_.resize(static_cast<std::size_t>(observations.count));
+  acting_favoured_.assign(static_cast<std::size_t>(observations.count), 0);
   for (int i = 0; i < observations.count; ++i) {
-    acting_blocked_[static_cast<std::size_t>(i)] = blocked_moves(observations[i], features_);
-    if (mask_walls_) mask_moves(logits, i, acting_blocked_[static_cast<std::size_t>(i)]);
+    const auto k = static_cast<std::size_t>(i);
+    acting_blocked_[k] = blocked_moves(observations[i], features_);
+    if (mask_walls_) mask_moves(logits, i, acting_blocked_[k]);
+    if (compass_prior_ > 0) {
+      acting_favoured_[k] = compass_actions(observations[i], features_);
+      favour_actions(logits, i, acting_favoured_[k], compass_prior_);
+    }
   }
   const nn::Matrix p = nn::softmax_columns(logits);
   for (int i = 0; i < observations.count; ++i) {
@@ -79,7 +91,10 @@ void A2c::observe(const Transition& t) {
   bumper_.episodes_ended(t);
   if (!training_) return;
   if (rollout_.steps() >= n_steps_) update();  // a driver that never calls learn() still trains
-  if (rollout_.steps() == 0) blocked_.clear();
+  if (rollout_.steps() == 0) {
+    blocked_.clear();
+    favoured_.clear();
+  }
   // acting_ holds act()'s inputs for t.observations: the trainer observes a step before it
   // acts on the next one.
   rollout_.add(acting_, t, features_, policy_actions_, reward_scale_,
@@ -88,6 +103,7 @@ void A2c::observe(const Transition& t) {
     blocked_.insert(blocked_.end(), acting_blocked_.begin(), acting_blocked_.end());
   else
     blocked_.resize(blocked_.size() + static_cast<std::size_t>(t.observations.count), 0);
+  favoured_.insert(favoured_.end(), acting_favoured_.begin(), acting_favoured_.end());
 }
 
 void A2c::learn() {
@@ -112,7 +128,10 @@ void A2c::update() {
   for (int k = 0; k < n; ++k)
     if (rollout_.forced()[static_cast<std::size_t>(k)]) advantages[static_cast<std::size_t>(k)] = 0;
   nn::Matrix logits = actor_.forward(rollout_.states(), nn::Mode::kTrain);
-  for (int k = 0; k < n; ++k) mask_moves(logits, k, blocked_[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < n; ++k) {
+    mask_moves(logits, k, blocked_[static_cast<std::size_t>(k)]);
+    favour_actions(logits, k, favoured_[static_cast<std::size_t>(k)], compass_prior_);
+  }
   const auto pg = nn::policy_gradient(logits, rollout_.actions(), advantages, ent_coef_);
   actor_.backward(pg.grad, false);
   const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));

@@ -197,4 +197,18 @@ bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spe
   return blocked_moves(observation, spec) == 0xF;
 }
 
+std::uint8_t compass_actions(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
+  if (spec.encoding != Encoding::kMemory || !spec.compass) return 0;
+  const std::uint8_t* c =
+      observation.data() + static_cast<std::size_t>(kMemoryKinds * spec.levels + 2) * spec.frame_cells;
+  for (int target = 0; target < 2; ++target) {  // dirt, then frontier
+    std::uint8_t moves = 0;
+    for (int a = 0; a < 4; ++a)
+      if (c[static_cast<std::size_t>(5 * target + a) * spec.frame_cells])
+        moves |= static_cast<std::uint8_t>(1u << a);
+    if (moves) return moves;
+  }
+  return static_cast<std::uint8_t>(1u << kStopAction);
+}
+
 }  // namespace svc::agent

@@ -17,7 +17,10 @@
 // the random walk), frames 1 (input: features.h; a2c always takes the one-hot encoding),
 // mask_walls 1 (invalid-action masking: a move into a wall the window shows beside the robot
 // gets probability 0, in acting and in the update alike; 0 lets the policy learn to avoid
-// walls from their penalty alone).
+// walls from their penalty alone), compass_prior 0 (> 0, with the memory observation's
+// compass: this is added to the logits of what following the compass would do, in acting
+// and in the update alike - residual policy learning over the compass agent, which the
+// policy starts close to and learns to depart from; action_mask.h).
 #pragma once
 
 #include <vector>
@@ -54,7 +57,7 @@ class A2c : public Agent {
 
   int n_steps_, policy_actions_ = 4;
   double gamma_, gae_lambda_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
-  double lr_;
+  double lr_, compass_prior_;
   bool lr_decay_, mask_walls_;
   nn::Sequential actor_, critic_;
   nn::RmsProp optimizer_;
@@ -68,6 +71,8 @@ class A2c : public Agent {
   // blocked_moves() of act()'s observations, one per copy, and of each sample of the rollout
   // (all 0 without mask_walls).
   std::vector<std::uint8_t> acting_blocked_, blocked_;
+  // compass_actions() likewise (all 0 without compass_prior).
+  std::vector<std::uint8_t> acting_favoured_, favoured_;
 };
 
 }  // namespace svc::agent

@@ -19,4 +19,14 @@ inline void mask_moves(nn::Matrix& logits, Eigen::Index column, std::uint8_t blo
     if (blocked >> a & 1) logits(a, column) = kMasked;
 }
 
+// Residual policy learning (Silver et al. 2018, over a hand-written controller): adds `prior`
+// to the logits of the actions whose bit is set in `favoured` (compass_actions() in
+// features.h), so the policy starts as the controller does and learns where to depart from
+// it. The prior is a constant: the gradient of every logit is unchanged.
+inline void favour_actions(nn::Matrix& logits, Eigen::Index column, std::uint8_t favoured,
+                           double prior) {
+  for (Eigen::Index a = 0; a < logits.rows() && a < 8; ++a)
+    if (favoured >> a & 1) logits(a, column) += static_cast<nn::Scalar>(prior);
+}
+
 }  // namespace svc::agent

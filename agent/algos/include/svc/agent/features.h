@@ -75,6 +75,10 @@ bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spe
 // The sensor always shows the four neighbours, so a learner that masks these never collides.
 std::uint8_t blocked_moves(std::span<const std::uint8_t> observation, const FeatureSpec& spec);
 constexpr std::uint8_t kStopAction = 4;
+// What following the compass would do (spec.compass): bit a for each move that starts a
+// shortest known path to the nearest known dirt, else to the nearest frontier, else the STOP
+// bit (nothing left to find or clean). 0 without the compass.
+std::uint8_t compass_actions(std::span<const std::uint8_t> observation, const FeatureSpec& spec);
 
 // The grey encoding of all bytes (SVC-A2C's input).
 nn::Matrix to_features(const Observations& observations);
