@@ -33,8 +33,8 @@ def address() -> str:
 
 
 def library_trace(copies: int, seed: int, autoreset: str, config: Dict[str, Any],
-                  actions: np.ndarray) -> Tuple[np.ndarray, List[Tuple[np.ndarray, Dict[int,
-                                                                                      np.ndarray]]]]:
+                  actions: np.ndarray, shape: Tuple[int, ...] = SHAPE
+                  ) -> Tuple[np.ndarray, List[Tuple[np.ndarray, Dict[int, np.ndarray]]]]:
     """The library's reset observations, then per step (observations, {copy: final obs})."""
     binary = os.environ.get("SVC_SIM_TRACE")
     if not binary:
@@ -42,7 +42,7 @@ def library_trace(copies: int, seed: int, autoreset: str, config: Dict[str, Any]
     args = [binary, str(copies), str(seed), autoreset] + [f"{k}={v}" for k, v in config.items()]
     out = subprocess.run(args, input=np.asarray(actions, np.uint8).tobytes(),
                          capture_output=True, check=True, timeout=60).stdout
-    size = int(np.prod(SHAPE))
+    size = int(np.prod(shape))
     view = memoryview(out)
     at = 0
 
@@ -52,12 +52,12 @@ def library_trace(copies: int, seed: int, autoreset: str, config: Dict[str, Any]
         at += n
         return chunk
 
-    first = np.frombuffer(take(copies * size), np.uint8).reshape((copies,) + SHAPE)
+    first = np.frombuffer(take(copies * size), np.uint8).reshape((copies,) + shape)
     steps = []
     for _ in range(len(actions)):
-        obs = np.frombuffer(take(copies * size), np.uint8).reshape((copies,) + SHAPE)
+        obs = np.frombuffer(take(copies * size), np.uint8).reshape((copies,) + shape)
         ended = np.frombuffer(take(copies), np.uint8)
-        finals = {int(i): np.frombuffer(take(size), np.uint8).reshape(SHAPE)
+        finals = {int(i): np.frombuffer(take(size), np.uint8).reshape(shape)
                   for i in np.flatnonzero(ended)}
         steps.append((obs, finals))
     assert at == len(out), "trailing bytes in the library's trace"
@@ -87,6 +87,28 @@ class MemoryObservationTest(unittest.TestCase):
         np.testing.assert_array_equal(got[0], first[0])
         for t, (want, _) in enumerate(steps):
             np.testing.assert_array_equal(got[t + 1], want[0], err_msg=f"step {t + 1}")
+
+    def test_the_compass_planes_are_the_library_bytes(self) -> None:
+        config = dict(CONFIG, memory_compass=1)
+        shape = (6 * 3 + 12, 9, 9)
+        rng = np.random.default_rng(5)
+        with SvcEnv(address(), seed=43, collision="bump", **config) as env:
+            self.assertEqual(env.observation_space.shape, shape)
+            self.assertEqual(env.server_spec.config.memory_compass, 1)
+            obs, _ = env.reset()
+            got = [obs.copy()]
+            actions = [int(a) for a in rng.integers(4, size=50)]  # max_steps is 60
+            for action in actions:
+                obs, _, terminated, truncated, _ = env.step(action)
+                got.append(obs.copy())
+                self.assertFalse(terminated or truncated)
+        first, steps = library_trace(1, 43, "disabled", dict(config, collision="bump"),
+                                     np.array(actions, np.uint8).reshape(-1, 1), shape)
+        np.testing.assert_array_equal(got[0], first[0])
+        for t, (want, _) in enumerate(steps):
+            np.testing.assert_array_equal(got[t + 1], want[0], err_msg=f"step {t + 1}")
+        # The compass's distances are a path's length: at least one move when there is dirt.
+        self.assertTrue(any(o[6 * 3 + 2 + 4, 0, 0] >= 1 for o in got))
 
     def test_vector_env_same_step_final_observations_carry_the_memory(self) -> None:
         copies = 4
