@@ -29,6 +29,20 @@ void observation_for(const std::string& algo, RunOptions& o) {
   o.config.set_memory_compass(1);
 }
 
+// SPEC's full task on 16 x 16 maps (walls end an episode, 20000 steps), with the compass.
+RunOptions small_full_task(const test::LocalServer& server, const std::string& algo) {
+  RunOptions o = server.options(algo);
+  observation_for("compass", o);
+  o.config.set_height(16);
+  o.config.set_width(16);
+  o.config.set_max_steps(20000);
+  o.config.set_collision(svc::v1::COLLISION_TERMINATE);
+  o.episodes = 8;
+  o.envs = 4;
+  o.seed = 600;
+  return o;
+}
+
 std::string temp_path(const std::string& name) {
   return (fs::temp_directory_path() / ("svc_agent_test_" + std::to_string(::getpid()) + "_" + name))
       .string();
@@ -122,15 +136,7 @@ TEST_CASE("Every learner trains and acts on the memory observation, one level or
 
 TEST_CASE("compass cleans a map to the end and STOPs; without its compass it is a clear error") {
   test::LocalServer server;
-  RunOptions e = server.options("compass");
-  observation_for("compass", e);
-  e.config.set_height(16);
-  e.config.set_width(16);
-  e.config.set_max_steps(20000);
-  e.config.set_collision(svc::v1::COLLISION_TERMINATE);
-  e.episodes = 8;
-  e.envs = 4;
-  e.seed = 600;
+  const RunOptions e = small_full_task(server, "compass");
   std::ostringstream out;
   for (const EpisodeResult& r : run_eval(e, out)) {
     INFO("seed " << r.seed);
@@ -148,17 +154,9 @@ TEST_CASE("compass cleans a map to the end and STOPs; without its compass it is 
 // compass the parameter is a clear error.
 TEST_CASE("a2c's compass_prior starts it where the compass agent is") {
   test::LocalServer server;
-  RunOptions e = server.options("a2c");
-  observation_for("compass", e);
-  e.config.set_height(16);
-  e.config.set_width(16);
-  e.config.set_max_steps(20000);
-  e.config.set_collision(svc::v1::COLLISION_TERMINATE);
+  RunOptions e = small_full_task(server, "a2c");
   e.parameters.set("with_stop=1");
   e.parameters.set("compass_prior=6");
-  e.episodes = 8;
-  e.envs = 4;
-  e.seed = 600;
   std::ostringstream out;
   const auto results = run_eval(e, out);
   CHECK(mean_metric(results, "dirt_cleaned") > 0.8);

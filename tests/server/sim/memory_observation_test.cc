@@ -11,6 +11,7 @@
 #include <deque>
 #include <map>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "memory_reference.h"
@@ -131,6 +132,33 @@ void check_episodes(const Config& config, std::uint64_t seed, int episodes, int 
   }
 }
 
+// Random episodes over map sizes, generators, radii and levels, checked after every step.
+struct EpisodeCase {
+  int height, width;
+  Generator generator;
+  int radius, levels;
+  Collision collision;
+  int episodes, steps;
+};
+
+void check_cases(std::span<const EpisodeCase> cases, int compass, std::uint64_t seed,
+                 std::uint32_t stop_one_in) {
+  for (const EpisodeCase& c : cases) {
+    Config config;
+    config.height = c.height;
+    config.width = c.width;
+    config.generator = c.generator;
+    config.view_radius = c.radius;
+    config.memory_levels = c.levels;
+    config.memory_compass = compass;
+    config.collision = c.collision;
+    INFO(c.height << "x" << c.width << " " << to_string(c.generator) << " radius " << c.radius
+                  << " levels " << c.levels << " " << to_string(c.collision) << " compass "
+                  << compass);
+    check_episodes(config, seed++, c.episodes, c.steps, stop_one_in);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("memory mode's shape is 6 planes a level and two summaries", "[memory]") {
@@ -247,14 +275,7 @@ TEST_CASE("memory equals the map rebuilt from the windows at borders, bumps and 
 }
 
 TEST_CASE("memory equals the rebuilt map over random episodes", "[memory]") {
-  struct Case {
-    int height, width;
-    Generator generator;
-    int radius, levels;
-    Collision collision;
-    int episodes, steps;
-  };
-  const Case cases[] = {
+  const EpisodeCase cases[] = {
       {8, 8, Generator::kPaper, 5, 4, Collision::kBump, 6, 150},
       {8, 8, Generator::kRooms, 2, 2, Collision::kTerminate, 20, 100},
       {13, 21, Generator::kPaper, 3, 3, Collision::kBump, 4, 300},
@@ -264,19 +285,7 @@ TEST_CASE("memory equals the rebuilt map over random episodes", "[memory]") {
       {100, 100, Generator::kPaper, 5, 4, Collision::kBump, 2, 500},
       {100, 100, Generator::kRooms, 5, 5, Collision::kBump, 1, 800},
   };
-  std::uint64_t seed = 11;
-  for (const Case& c : cases) {
-    Config config;
-    config.height = c.height;
-    config.width = c.width;
-    config.generator = c.generator;
-    config.view_radius = c.radius;
-    config.memory_levels = c.levels;
-    config.collision = c.collision;
-    INFO(c.height << "x" << c.width << " " << to_string(c.generator) << " radius " << c.radius
-                  << " levels " << c.levels << " " << to_string(c.collision));
-    check_episodes(config, seed++, c.episodes, c.steps, 300);
-  }
+  check_cases(cases, 0, 11, 300);
 }
 
 TEST_CASE("memory_compass adds ten planes: the way to the nearest known dirt and frontier",
@@ -309,33 +318,14 @@ TEST_CASE("memory_compass adds ten planes: the way to the nearest known dirt and
 
 TEST_CASE("the compass equals shortest paths searched backwards from every target",
           "[memory][compass]") {
-  struct Case {
-    int height, width;
-    Generator generator;
-    int radius;
-    Collision collision;
-    int episodes, steps;
+  const EpisodeCase cases[] = {
+      {8, 8, Generator::kPaper, 5, 3, Collision::kBump, 6, 150},
+      {13, 21, Generator::kRooms, 2, 3, Collision::kTerminate, 10, 200},
+      {16, 16, Generator::kPaper, 1, 3, Collision::kBump, 4, 400},
+      {37, 37, Generator::kRooms, 3, 3, Collision::kBump, 2, 600},
+      {64, 64, Generator::kPaper, 5, 3, Collision::kBump, 2, 800},
   };
-  const Case cases[] = {
-      {8, 8, Generator::kPaper, 5, Collision::kBump, 6, 150},
-      {13, 21, Generator::kRooms, 2, Collision::kTerminate, 10, 200},
-      {16, 16, Generator::kPaper, 1, Collision::kBump, 4, 400},
-      {37, 37, Generator::kRooms, 3, Collision::kBump, 2, 600},
-      {64, 64, Generator::kPaper, 5, Collision::kBump, 2, 800},
-  };
-  std::uint64_t seed = 101;
-  for (const Case& c : cases) {
-    Config config;
-    config.height = c.height;
-    config.width = c.width;
-    config.generator = c.generator;
-    config.view_radius = c.radius;
-    config.memory_levels = 3;
-    config.memory_compass = 1;
-    config.collision = c.collision;
-    INFO(c.height << "x" << c.width << " " << to_string(c.generator) << " radius " << c.radius);
-    check_episodes(config, seed++, c.episodes, c.steps, 400);
-  }
+  check_cases(cases, 1, 101, 400);
 }
 
 TEST_CASE("a robot on heavy dirt reads VISITED; once it leaves, heavy dirt again", "[memory]") {
