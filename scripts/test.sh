@@ -3,7 +3,7 @@
 #   1. the Release build and its whole test suite (ctest),
 #   2. a minute of fuzzing the server's request path (clang, libFuzzer, ASan + UBSan),
 #   3. the test suite again, built with AddressSanitizer and UndefinedBehaviorSanitizer, all
-#      but the five learning tests (label `learning`): sanitized, their training budgets take
+#      but the six learning tests (label `learning`): sanitized, their training budgets take
 #      ten times longer (reinforce: 562 s), and the same agent code runs sanitized in the
 #      agent tests, which train and evaluate every agent against a real server.
 # SVC_QUICK=1 runs only the first. Extra arguments go to the first build's cmake.
