@@ -40,6 +40,12 @@ if(SVC_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)
   include(Catch)
+  # Every Catch2 test executable registers its cases through this: a CTest entry whose
+  # filter matches no case must fail, not pass with "No tests ran" (a `;` in a case's name
+  # splits it in CMake's lists, and such cases silently never ran).
+  function(svc_catch_tests target)
+    catch_discover_tests(${target} EXTRA_ARGS --warn NoTests ${ARGN})
+  endfunction()
 endif()
 
 add_subdirectory(proto)

@@ -24,11 +24,11 @@ target_include_directories(svc_agent_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(svc_agent_tests PRIVATE svc_agent_test_support svc_warnings)
 add_dependencies(svc_agent_tests svc-server svc-agent)
-catch_discover_tests(svc_agent_tests TEST_PREFIX "agent: " PROPERTIES TIMEOUT 300)
+svc_catch_tests(svc_agent_tests TEST_PREFIX "agent: " PROPERTIES TIMEOUT 300)
 
 # Learning: each learner must clean clearly more than the random walk on held-out maps.
 add_executable(svc_agent_learning_tests learning_test.cc)
 target_link_libraries(svc_agent_learning_tests PRIVATE svc_agent_test_support svc_warnings)
 add_dependencies(svc_agent_learning_tests svc-server)
-catch_discover_tests(svc_agent_learning_tests TEST_PREFIX "agent learning: "
+svc_catch_tests(svc_agent_learning_tests TEST_PREFIX "agent learning: "
   PROPERTIES TIMEOUT 600 LABELS learning)

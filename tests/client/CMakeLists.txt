@@ -9,7 +9,7 @@ if(TARGET svc-server)
   target_include_directories(client_tests PRIVATE ${PROJECT_SOURCE_DIR}/client/src)
   target_compile_definitions(client_tests PRIVATE SVC_SERVER_BINARY="$<TARGET_FILE:svc-server>")
   add_dependencies(client_tests svc-server)
-  catch_discover_tests(client_tests TEST_PREFIX "client: " PROPERTIES TIMEOUT 120)
+  svc_catch_tests(client_tests TEST_PREFIX "client: " PROPERTIES TIMEOUT 120)
 endif()
 
 add_subdirectory(python)

@@ -25,4 +25,4 @@ add_executable(svc_nn_tests
   ppo_loss_test.cc
 )
 target_link_libraries(svc_nn_tests PRIVATE svc_nn_f64 Catch2::Catch2WithMain svc_warnings)
-catch_discover_tests(svc_nn_tests TEST_PREFIX "nn: ")
+svc_catch_tests(svc_nn_tests TEST_PREFIX "nn: ")

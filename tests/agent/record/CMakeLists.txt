@@ -19,4 +19,4 @@ target_compile_definitions(svc_record_tests PRIVATE
 target_include_directories(svc_record_tests PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(svc_record_tests PRIVATE svc_record ${OpenCV_LIBS} Catch2::Catch2WithMain
   svc_warnings)
-catch_discover_tests(svc_record_tests TEST_PREFIX "record: ")
+svc_catch_tests(svc_record_tests TEST_PREFIX "record: ")

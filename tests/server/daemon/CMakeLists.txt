@@ -2,7 +2,7 @@
 find_package(cppzmq REQUIRED)
 add_executable(daemon_core_tests server_core_test.cc env_config_test.cc request_cost_test.cc)
 target_link_libraries(daemon_core_tests PRIVATE svc_server_core Catch2::Catch2WithMain svc_warnings)
-catch_discover_tests(daemon_core_tests TEST_PREFIX "daemon_core: ")
+svc_catch_tests(daemon_core_tests TEST_PREFIX "daemon_core: ")
 
 add_executable(daemon_process_tests server_process_test.cc socket_loop_test.cc)
 # svc_server_core for the configuration mapping, to step the same envs in-process.
@@ -11,4 +11,4 @@ target_link_libraries(daemon_process_tests
           Threads::Threads svc_warnings)
 target_compile_definitions(daemon_process_tests PRIVATE SVC_SERVER_BINARY="$<TARGET_FILE:svc-server>")
 add_dependencies(daemon_process_tests svc-server)
-catch_discover_tests(daemon_process_tests TEST_PREFIX "daemon_process: " PROPERTIES TIMEOUT 120)
+svc_catch_tests(daemon_process_tests TEST_PREFIX "daemon_process: " PROPERTIES TIMEOUT 120)

@@ -16,4 +16,4 @@ target_link_libraries(fault_tests PRIVATE svc_server_process svc_client svc_prot
                                           Catch2::Catch2WithMain Threads::Threads svc_warnings)
 target_compile_definitions(fault_tests PRIVATE SVC_SERVER_BINARY="$<TARGET_FILE:svc-server>")
 add_dependencies(fault_tests svc-server)
-catch_discover_tests(fault_tests TEST_PREFIX "reliability: ")
+svc_catch_tests(fault_tests TEST_PREFIX "reliability: ")

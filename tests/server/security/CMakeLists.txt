@@ -7,4 +7,4 @@ target_link_libraries(curve_tests PRIVATE svc_server_process svc_client svc_curv
                                           Threads::Threads svc_warnings)
 target_compile_definitions(curve_tests PRIVATE SVC_SERVER_BINARY="$<TARGET_FILE:svc-server>")
 add_dependencies(curve_tests svc-server)
-catch_discover_tests(curve_tests TEST_PREFIX "security: ")
+svc_catch_tests(curve_tests TEST_PREFIX "security: ")

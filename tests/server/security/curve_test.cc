@@ -108,7 +108,7 @@ TEST_CASE("bad key files are clear errors", "[curve]") {
                     Catch::Contains("cannot open"));
 }
 
-TEST_CASE("an authorized client works; unknown keys and plaintext are refused and logged",
+TEST_CASE("an authorized client works, unknown keys and plaintext are refused and logged",
           "[curve]") {
   TempDir dir;
   const svc::CurveKeyPair server_keys = svc::generate_curve_key_pair();

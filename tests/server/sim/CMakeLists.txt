@@ -15,4 +15,4 @@ add_executable(sim_tests
 )
 target_link_libraries(sim_tests PRIVATE svc_sim svc_warnings Catch2::Catch2WithMain)
 target_compile_definitions(sim_tests PRIVATE SVC_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")
-catch_discover_tests(sim_tests TEST_PREFIX "sim: ")
+svc_catch_tests(sim_tests TEST_PREFIX "sim: ")

@@ -75,7 +75,7 @@ TEST_CASE("the window matches the world everywhere along a walk", "[sensor]") {
   }
 }
 
-TEST_CASE("at reset all frames are the first view; then they shift oldest first", "[sensor]") {
+TEST_CASE("at reset all frames are the first view, then they shift oldest first", "[sensor]") {
   Env env(text_map_config(kMap));
   env.reset();
   const auto first = frame(env, 0);
