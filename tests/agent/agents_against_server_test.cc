@@ -103,8 +103,9 @@ TEST_CASE("Every agent trains and evaluates against a real server") {
   }
 }
 
-TEST_CASE("Every learner trains and acts on the memory observation, one level or four, with or "
-          "without the compass") {
+TEST_CASE(
+    "Every learner trains and acts on the memory observation, one level or four, with or "
+    "without the compass") {
   test::LocalServer server;
   for (const std::string algo : {"a2c", "ppo", "reinforce", "svc-a2c"}) {
     for (const int levels : {1, 4}) {
@@ -134,7 +135,8 @@ TEST_CASE("Every learner trains and acts on the memory observation, one level or
   }
 }
 
-TEST_CASE("compass cleans a map to the end and STOPs; without its compass it is a clear error") {
+TEST_CASE(
+    "compass cleans a map to the end and STOPs, and without its compass it is a clear error") {
   test::LocalServer server;
   const RunOptions e = small_full_task(server, "compass");
   std::ostringstream out;
@@ -247,26 +249,44 @@ TEST_CASE("eval refuses a checkpoint of another algorithm or a corrupt one") {
 TEST_CASE("svc-agent saves a checkpoint when interrupted by SIGINT") {
   test::LocalServer server;
   const std::string ckpt = temp_path("sigint.ckpt");
+  int out[2];
+  REQUIRE(::pipe(out) == 0);
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
+    ::dup2(out[1], 1);
+    ::close(out[0]);
     ::execl(SVC_AGENT_BINARY, SVC_AGENT_BINARY, "train", "--algo", "a2c", "--connect",
             server.process.endpoint().c_str(), "--height", "12", "--width", "12", "--steps",
-            "100000000", "--envs", "2", "--save", ckpt.c_str(), static_cast<char*>(nullptr));
+            "100000000", "--envs", "2", "--save", ckpt.c_str(), "--progress-every", "0.2",
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ::close(out[1]);
+  // Interrupt once it is training (its first progress line), not while it is still starting:
+  // on a loaded machine a fixed wait could send SIGINT before main() has taken the signal.
+  char c = 0;
+  while (::read(out[0], &c, 1) == 1 && c != '\n') {
+  }
+  REQUIRE(c == '\n');
   ::kill(pid, SIGINT);
+  // Keep reading (a full pipe would stall it) until it exits.
+  std::thread drain([fd = out[0]] {
+    char buf[4096];
+    while (::read(fd, buf, sizeof buf) > 0) {
+    }
+  });
   int status = 0;
   for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  if (::waitpid(pid, &status, WNOHANG) == 0) {
+  const bool stopped = ::waitpid(pid, &status, WNOHANG) != 0;
+  if (!stopped) {
     ::kill(pid, SIGKILL);
     ::waitpid(pid, &status, 0);
-    FAIL("svc-agent did not stop within 20 s of SIGINT");
   }
+  drain.join();  // the pipe's writer is gone either way
+  ::close(out[0]);
+  if (!stopped) FAIL("svc-agent did not stop within 20 s of SIGINT");
   REQUIRE(WIFEXITED(status));
   REQUIRE(WEXITSTATUS(status) == 130);
   REQUIRE_NOTHROW(svc::nn::CheckpointReader(ckpt));
