@@ -107,3 +107,48 @@ TEST_CASE("memory_levels out of 1..5 is INVALID_ARGUMENT naming config.memory_le
   ok.set_observation(v1::OBSERVATION_MODE_MEMORY);
   CHECK(client.make(ok).spec.observation_shape(0) == 26);
 }
+
+TEST_CASE("the compass over the wire is the library's, and memory_compass 2 is INVALID_ARGUMENT") {
+  ServerProcess server(SVC_SERVER_BINARY);
+  svc::Client client(server.endpoint());
+  v1::EnvConfig config;
+  svc::sim::Config local_config;
+  for (const auto& [name, value] :
+       std::vector<std::pair<std::string, std::string>>{{"height", "24"},
+                                                        {"width", "24"},
+                                                        {"observation", "memory"},
+                                                        {"memory_levels", "2"},
+                                                        {"memory_compass", "1"},
+                                                        {"collision", "bump"},
+                                                        {"max_steps", "90"}}) {
+    svc::set_config_field(config, name, value);
+    local_config.set(name, value);
+  }
+  const int copies = 4;
+  const svc::Made made = client.make(config, copies, 31, v1::AUTORESET_MODE_SAME_STEP);
+  CHECK(made.spec.observation_shape(0) == 6 * 2 + 12);
+  CHECK(made.spec.config().memory_compass() == 1);
+  svc::sim::VectorEnv local(local_config, copies, 31, svc::sim::Autoreset::kSameStep);
+  local.reset();
+  REQUIRE(bytes(client.reset(made.handle).observations) == bytes(local.observations()));
+  std::uint32_t state = 9;
+  for (int t = 0; t < 150; ++t) {
+    std::vector<std::uint8_t> actions(copies);
+    for (auto& a : actions) {
+      state = state * 1664525u + 1013904223u;
+      a = static_cast<std::uint8_t>((state >> 8) % 4);
+    }
+    local.step(actions);
+    REQUIRE(bytes(client.step(made.handle, actions).observations) == bytes(local.observations()));
+  }
+
+  v1::EnvConfig bad = config;
+  bad.set_memory_compass(2);
+  try {
+    client.make(bad);
+    FAIL("accepted memory_compass 2");
+  } catch (const svc::ServerError& e) {
+    CHECK(e.code() == v1::Error::INVALID_ARGUMENT);
+    CHECK(e.field() == "config.memory_compass");
+  }
+}
