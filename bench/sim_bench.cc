@@ -86,10 +86,9 @@ int main(int argc, char** argv) {
   const SingleEnvFigures compass =
       measure_single(compass_config, moves, static_cast<std::uint64_t>(2'000'000 * scale),
                      static_cast<int>(2'000 * scale) + 1, "memory + compass, random walk");
-  const SingleEnvFigures compass_runs =
-      measure_single(compass_config, straight_runs(moves.size(), 8),
-                     static_cast<std::uint64_t>(2'000'000 * scale), 1,
-                     "memory + compass, straight runs");
+  const SingleEnvFigures compass_runs = measure_single(
+      compass_config, straight_runs(moves.size(), 8), static_cast<std::uint64_t>(2'000'000 * scale),
+      1, "memory + compass, straight runs");
 
   // Vector environments; resets (next_step autoreset) included.
   std::string json_vec;

@@ -136,8 +136,7 @@ TEST_CASE("a2c resumed halfway learns as well as the same run left alone", "[lea
 // "stops more often" is therefore counted as STOPs with the map done (at least 95 % of the
 // dirt cleaned; some dirt is walled in). Measured at 600k steps on validation seeds
 // 5000000 + k (500k: window 0.779 of the dirt and no done STOP in 64, memory 0.910 and 45 %).
-TEST_CASE("a2c with the explored map cleans clearly more and stops done more often",
-          "[learning]") {
+TEST_CASE("a2c with the explored map cleans clearly more and stops done more often", "[learning]") {
   test::LocalServer server;
   struct Outcome {
     double dirt_cleaned = 0, done_stops = 0;
@@ -152,16 +151,16 @@ TEST_CASE("a2c with the explored map cleans clearly more and stops done more oft
       o.config.set_observation(svc::v1::OBSERVATION_MODE_MEMORY);
       o.config.set_memory_compass(1);
     }
-    for (const char* p : {"with_stop=1", "n_steps=16", "gae_lambda=0.95", "ent_coef=0.02",
-                          "lr_decay=1"})
+    for (const char* p :
+         {"with_stop=1", "n_steps=16", "gae_lambda=0.95", "ent_coef=0.02", "lr_decay=1"})
       o.parameters.set(p);
     o.envs = 16;
     o.seed = 1;
     o.steps = 600000;
-    o.save = (std::filesystem::temp_directory_path() /
-              ("svc_learning_memory" + std::to_string(memory) + "_" +
-               std::to_string(::getpid()) + ".ckpt"))
-                 .string();
+    o.save =
+        (std::filesystem::temp_directory_path() / ("svc_learning_memory" + std::to_string(memory) +
+                                                   "_" + std::to_string(::getpid()) + ".ckpt"))
+            .string();
     std::ostringstream out;
     run_train(o, out);
     RunOptions e = o;

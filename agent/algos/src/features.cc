@@ -61,10 +61,12 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
   next += kSummaries;
   if (s.compass) {
     // Five constant planes per target: four moves (0 or 255), then the distance.
-    const std::uint8_t* c = obs.data() + static_cast<std::size_t>(kMemoryKinds * s.levels + 2) * plane;
+    const std::uint8_t* c =
+        obs.data() + static_cast<std::size_t>(kMemoryKinds * s.levels + 2) * plane;
     for (int target = 0; target < 2; ++target) {
       for (int move = 0; move < 4; ++move)
-        if (c[static_cast<std::size_t>(5 * target + move) * plane]) out.add(next + 4 * target + move);
+        if (c[static_cast<std::size_t>(5 * target + move) * plane])
+          out.add(next + 4 * target + move);
       const int distance = c[static_cast<std::size_t>(5 * target + 4) * plane];
       if (distance)
         out.add(next + 8 + target, static_cast<nn::Scalar>(std::log1p(distance) * scale));
@@ -200,7 +202,8 @@ bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spe
 std::uint8_t compass_actions(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
   if (spec.encoding != Encoding::kMemory || !spec.compass) return 0;
   const std::uint8_t* c =
-      observation.data() + static_cast<std::size_t>(kMemoryKinds * spec.levels + 2) * spec.frame_cells;
+      observation.data() +
+      static_cast<std::size_t>(kMemoryKinds * spec.levels + 2) * spec.frame_cells;
   for (int target = 0; target < 2; ++target) {  // dirt, then frontier
     std::uint8_t moves = 0;
     for (int a = 0; a < 4; ++a)

@@ -171,7 +171,8 @@ double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Sc
   critic_.zero_grad();
   nn::Matrix logits = actor_.forward(batch, nn::Mode::kTrain);
   for (std::size_t j = 0; j < m; ++j)
-    mask_moves(logits, static_cast<Eigen::Index>(j), blocked_[static_cast<std::size_t>(columns[j])]);
+    mask_moves(logits, static_cast<Eigen::Index>(j),
+               blocked_[static_cast<std::size_t>(columns[j])]);
   const auto surrogate =
       nn::clipped_surrogate(logits, actions, old_log_probs, adv, clip_, ent_coef_);
   actor_.backward(surrogate.grad, false);

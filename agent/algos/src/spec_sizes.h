@@ -51,9 +51,8 @@ inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int defa
     const int extra = 2 + (f.compass ? 10 : 0);
     f.levels = (static_cast<int>(shape[0]) - extra) / 6;
     if (f.levels < 1 || static_cast<int>(shape[0]) != 6 * f.levels + extra)
-      throw std::invalid_argument(f.compass
-                                      ? "memory observation: expected 6 x levels + 12 planes"
-                                      : "memory observation: expected 6 x levels + 2 planes");
+      throw std::invalid_argument(f.compass ? "memory observation: expected 6 x levels + 12 planes"
+                                            : "memory observation: expected 6 x levels + 2 planes");
     return f;
   }
   f.frames = static_cast<int>(shape[0]);

@@ -1,6 +1,5 @@
 #include "svc/sim/compass.h"
 
-#include <algorithm>
 #include <limits>
 
 namespace svc::sim {

@@ -328,7 +328,7 @@ TEST_CASE("the compass equals shortest paths searched backwards from every targe
   check_cases(cases, 1, 101, 400);
 }
 
-TEST_CASE("a robot on heavy dirt reads VISITED; once it leaves, heavy dirt again", "[memory]") {
+TEST_CASE("a robot on heavy dirt reads VISITED, and once it leaves heavy dirt again", "[memory]") {
   Config config = text_map_config(
       "########\n"
       "#RB....#\n"

@@ -132,8 +132,7 @@ class RebuiltMemory {
                                {robot.row + 1, robot.col}};
     for (int a = 0; a < 4; ++a) {
       const Known k = at(moves[a].row, moves[a].col);
-      if (k != Known::kUnknown && k != Known::kWall &&
-          (through_heavy || k != Known::kHeavyDirt) &&
+      if (k != Known::kUnknown && k != Known::kWall && (through_heavy || k != Known::kHeavyDirt) &&
           d[index(moves[a].row, moves[a].col)] == here - 1)
         out[a] = 255;
     }

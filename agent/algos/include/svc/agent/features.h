@@ -11,8 +11,8 @@
 //   part: level 0 (the window) as six 0/1 inputs per cell, the bumper (below) and the two
 //   summaries - reachable known dirt d and frontier f - as [d = 0], [f = 0], ln(1+d)/ln 256
 //   and ln(1+f)/ln 256; with the compass (memory_compass=1), its eight move bits and both
-//   distances as ln(1+d)/ln 256. The coarse part: the UNKNOWN, WALL and DIRT planes of levels 1.. as
-//   byte/255 (where there is dirt, what is left to explore, and what stands in the way; the
+//   distances as ln(1+d)/ln 256. The coarse part: the UNKNOWN, WALL and DIRT planes of levels 1..
+//   as byte/255 (where there is dirt, what is left to explore, and what stands in the way; the
 //   other kinds follow from them). The fine part is sparse and rich, the coarse part dense:
 //   split() is where the second begins, for a first layer that treats them apart.
 #pragma once

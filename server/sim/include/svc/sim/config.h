@@ -38,7 +38,7 @@ struct Config {
   int view_radius = 5;  // the window is (2r+1) x (2r+1) cells
   int frames = 4;       // stacked frames, oldest first (not memory: it has no frames)
   ObservationMode observation = ObservationMode::kGray;
-  int memory_levels = 4;  // memory observation: scales 3^0 .. 3^(L-1), 1..kMaxMemoryLevels
+  int memory_levels = 4;   // memory observation: scales 3^0 .. 3^(L-1), 1..kMaxMemoryLevels
   int memory_compass = 0;  // memory observation: 1 adds the compass planes (compass.h)
 
   // Episode
