@@ -8,6 +8,7 @@ add_library(svc_agents STATIC
   src/builtin_agents.cc
   src/random_agent.cc
   src/compass_agent.cc
+  src/action_shaping.cc
   src/replay_memory.cc
   src/svc_a2c_networks.cc
   src/svc_a2c.cc

@@ -4,7 +4,6 @@
 
 #include "actor_critic_state.h"
 #include "spec_sizes.h"
-#include "svc/agent/action_mask.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/returns.h"
 #include "svc/nn/checkpoint.h"
@@ -37,12 +36,13 @@ A2c::A2c(AgentOptions& o)
       lr_(o.parameters.number("lr", 7e-4)),
       compass_prior_(o.parameters.number("compass_prior", 0.0)),
       lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
-      mask_walls_(o.parameters.integer("mask_walls", 1) != 0),
+
       optimizer_({.learning_rate = lr_,
                   .alpha = o.parameters.number("rms_alpha", 0.99),
                   .epsilon = o.parameters.number("rms_eps", 1e-5)}),
       rng_(o.seed),
-      features_(sparse_features(o)) {
+      features_(sparse_features(o)),
+      shaping_(o.parameters.integer("mask_walls", 1) != 0, compass_prior_) {
   nn::Rng init(o.seed ^ 0xA2C0A2C0ULL);
   // A small policy head starts the policy near uniform, as SB3's orthogonal init with gain
   // 0.01 does; the value head starts at the usual scale.
@@ -67,22 +67,11 @@ void A2c::set_training_progress(double fraction) {
 void A2c::act(const Observations& observations, std::span<std::uint8_t> actions) {
   to_sparse_features(observations, features_, acting_, bumper_.sense(observations, features_));
   nn::Matrix logits = actor_.forward(acting_, nn::Mode::kInference);
-  acting_blocked_.resize(static_cast<std::size_t>(observations.count));
-  acting_favoured_.assign(static_cast<std::size_t>(observations.count), 0);
-  for (int i = 0; i < observations.count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    acting_blocked_[k] = blocked_moves(observations[i], features_);
-    if (mask_walls_) mask_moves(logits, i, acting_blocked_[k]);
-    if (compass_prior_ > 0) {
-      acting_favoured_[k] = compass_actions(observations[i], features_);
-      favour_actions(logits, i, acting_favoured_[k], compass_prior_);
-    }
-  }
+  shaping_.act(observations, features_, logits);
   const nn::Matrix p = nn::softmax_columns(logits);
   for (int i = 0; i < observations.count; ++i) {
     actions[i] = choose_action(p, i, rng_, deterministic_);
-    const bool walled = acting_blocked_[static_cast<std::size_t>(i)] == 0xF;  // walled_in()
-    if (p.rows() < 5 && walled) actions[i] = kStopAction;
+    if (p.rows() < 5 && shaping_.walled(i)) actions[i] = kStopAction;
     bumper_.chose(i, actions[i]);
   }
 }
@@ -91,19 +80,11 @@ void A2c::observe(const Transition& t) {
   bumper_.episodes_ended(t);
   if (!training_) return;
   if (rollout_.steps() >= n_steps_) update();  // a driver that never calls learn() still trains
-  if (rollout_.steps() == 0) {
-    blocked_.clear();
-    favoured_.clear();
-  }
+  shaping_.keep(rollout_.steps() == 0);
   // acting_ holds act()'s inputs for t.observations: the trainer observes a step before it
   // acts on the next one.
   rollout_.add(acting_, t, features_, policy_actions_, reward_scale_,
                rollout_.steps() + 1 == n_steps_);
-  if (mask_walls_)
-    blocked_.insert(blocked_.end(), acting_blocked_.begin(), acting_blocked_.end());
-  else
-    blocked_.resize(blocked_.size() + static_cast<std::size_t>(t.observations.count), 0);
-  favoured_.insert(favoured_.end(), acting_favoured_.begin(), acting_favoured_.end());
 }
 
 void A2c::learn() {
@@ -128,10 +109,7 @@ void A2c::update() {
   for (int k = 0; k < n; ++k)
     if (rollout_.forced()[static_cast<std::size_t>(k)]) advantages[static_cast<std::size_t>(k)] = 0;
   nn::Matrix logits = actor_.forward(rollout_.states(), nn::Mode::kTrain);
-  for (int k = 0; k < n; ++k) {
-    mask_moves(logits, k, blocked_[static_cast<std::size_t>(k)]);
-    favour_actions(logits, k, favoured_[static_cast<std::size_t>(k)], compass_prior_);
-  }
+  for (int k = 0; k < n; ++k) shaping_.apply(logits, k, static_cast<std::size_t>(k));
   const auto pg = nn::policy_gradient(logits, rollout_.actions(), advantages, ent_coef_);
   actor_.backward(pg.grad, false);
   const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));

@@ -7,7 +7,6 @@
 
 #include "actor_critic_state.h"
 #include "spec_sizes.h"
-#include "svc/agent/action_mask.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/returns.h"
 #include "svc/nn/checkpoint.h"
@@ -54,10 +53,11 @@ Ppo::Ppo(AgentOptions& o)
       lr_(o.parameters.number("lr", 2.5e-4)),
       lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
       normalize_advantage_(o.parameters.integer("normalize_advantage", 1) != 0),
-      mask_walls_(o.parameters.integer("mask_walls", 1) != 0),
+
       optimizer_({.learning_rate = lr_, .epsilon = o.parameters.number("adam_eps", 1e-5)}),
       rng_(o.seed),
-      features_(sparse_features(o)) {
+      features_(sparse_features(o)),
+      shaping_(o.parameters.integer("mask_walls", 1) != 0, 0.0) {
   if (n_steps_ < 1) throw std::invalid_argument("ppo: n_steps must be at least 1");
   if (epochs_ < 1) throw std::invalid_argument("ppo: epochs must be at least 1");
   if (minibatches_ < 1) throw std::invalid_argument("ppo: minibatches must be at least 1");
@@ -80,18 +80,13 @@ void Ppo::set_training_progress(double fraction) {
 void Ppo::act(const Observations& observations, std::span<std::uint8_t> actions) {
   to_sparse_features(observations, features_, acting_, bumper_.sense(observations, features_));
   nn::Matrix logits = actor_.forward(acting_, nn::Mode::kInference);
-  acting_blocked_.resize(static_cast<std::size_t>(observations.count));
-  for (int i = 0; i < observations.count; ++i) {
-    acting_blocked_[static_cast<std::size_t>(i)] = blocked_moves(observations[i], features_);
-    if (mask_walls_) mask_moves(logits, i, acting_blocked_[static_cast<std::size_t>(i)]);
-  }
+  shaping_.act(observations, features_, logits);
   const nn::Matrix log_p = nn::log_softmax_columns(logits);
   const nn::Matrix p = log_p.array().exp().matrix();
   acting_log_probs_.resize(static_cast<std::size_t>(observations.count));
   for (int i = 0; i < observations.count; ++i) {
     actions[i] = choose_action(p, i, rng_, deterministic_);
-    const bool walled = acting_blocked_[static_cast<std::size_t>(i)] == 0xF;  // walled_in()
-    if (p.rows() < 5 && walled) actions[i] = kStopAction;
+    if (p.rows() < 5 && shaping_.walled(i)) actions[i] = kStopAction;
     // A forced STOP is learned from as move 0 with no advantage (OnPolicyRollout).
     const int learned = actions[i] < p.rows() ? actions[i] : 0;
     acting_log_probs_[static_cast<std::size_t>(i)] = log_p(learned, i);
@@ -103,17 +98,11 @@ void Ppo::observe(const Transition& t) {
   bumper_.episodes_ended(t);
   if (!training_) return;
   if (rollout_.steps() >= n_steps_) update();  // a driver that never calls learn() still trains
-  if (rollout_.steps() == 0) {
-    log_probs_.clear();
-    blocked_.clear();
-  }
+  if (rollout_.steps() == 0) log_probs_.clear();
+  shaping_.keep(rollout_.steps() == 0);
   rollout_.add(acting_, t, features_, policy_actions_, reward_scale_,
                rollout_.steps() + 1 == n_steps_);
   log_probs_.insert(log_probs_.end(), acting_log_probs_.begin(), acting_log_probs_.end());
-  if (mask_walls_)
-    blocked_.insert(blocked_.end(), acting_blocked_.begin(), acting_blocked_.end());
-  else
-    blocked_.resize(blocked_.size() + static_cast<std::size_t>(t.observations.count), 0);
 }
 
 void Ppo::learn() {
@@ -171,8 +160,7 @@ double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Sc
   critic_.zero_grad();
   nn::Matrix logits = actor_.forward(batch, nn::Mode::kTrain);
   for (std::size_t j = 0; j < m; ++j)
-    mask_moves(logits, static_cast<Eigen::Index>(j),
-               blocked_[static_cast<std::size_t>(columns[j])]);
+    shaping_.apply(logits, static_cast<Eigen::Index>(j), static_cast<std::size_t>(columns[j]));
   const auto surrogate =
       nn::clipped_surrogate(logits, actions, old_log_probs, adv, clip_, ent_coef_);
   actor_.backward(surrogate.grad, false);

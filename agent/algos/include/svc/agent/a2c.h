@@ -25,6 +25,7 @@
 
 #include <vector>
 
+#include "svc/agent/action_shaping.h"
 #include "svc/agent/agent.h"
 #include "svc/agent/bumper_input.h"
 #include "svc/agent/features.h"
@@ -58,7 +59,7 @@ class A2c : public Agent {
   int n_steps_, policy_actions_ = 4;
   double gamma_, gae_lambda_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
   double lr_, compass_prior_;
-  bool lr_decay_, mask_walls_;
+  bool lr_decay_;
   nn::Sequential actor_, critic_;
   nn::RmsProp optimizer_;
   nn::Rng rng_;
@@ -68,11 +69,7 @@ class A2c : public Agent {
   nn::SparseBatch acting_;  // act()'s input, reused from step to step
   BumperInput bumper_;
   OnPolicyRollout rollout_;
-  // blocked_moves() of act()'s observations, one per copy, and of each sample of the rollout
-  // (all 0 without mask_walls).
-  std::vector<std::uint8_t> acting_blocked_, blocked_;
-  // compass_actions() likewise (all 0 without compass_prior).
-  std::vector<std::uint8_t> acting_favoured_, favoured_;
+  ActionShaping shaping_;  // mask_walls and compass_prior, per copy and per sample
 };
 
 }  // namespace svc::agent

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "svc/agent/agent.h"
+#include "svc/agent/features.h"
 #include "svc/agent/registry.h"
 #include "svc/nn/rng.h"
 
@@ -19,7 +20,7 @@ class CompassAgent : public Agent {
 
  private:
   nn::Rng rng_;
-  std::size_t compass_offset_ = 0, plane_ = 0;  // bytes: the first compass plane, one plane
+  FeatureSpec features_;  // where compass_actions() finds the compass
 };
 
 }  // namespace svc::agent

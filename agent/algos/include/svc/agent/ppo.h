@@ -39,6 +39,7 @@
 
 #include <vector>
 
+#include "svc/agent/action_shaping.h"
 #include "svc/agent/agent.h"
 #include "svc/agent/bumper_input.h"
 #include "svc/agent/features.h"
@@ -75,7 +76,7 @@ class Ppo : public Agent {
   int n_steps_, epochs_, minibatches_, policy_actions_ = 4;
   double gamma_, gae_lambda_, clip_, vf_clip_, vf_coef_, ent_coef_, max_grad_norm_;
   double reward_scale_, target_kl_, lr_;
-  bool lr_decay_, normalize_advantage_, mask_walls_;
+  bool lr_decay_, normalize_advantage_;
   nn::Sequential actor_, critic_;
   nn::Adam optimizer_;
   nn::Rng rng_;
@@ -87,11 +88,10 @@ class Ppo : public Agent {
   // the log-probability of its action under the weights that chose it.
   nn::SparseBatch acting_;
   std::vector<nn::Scalar> acting_log_probs_;
-  std::vector<std::uint8_t> acting_blocked_;  // act()'s blocked_moves(), per copy
   BumperInput bumper_;
   OnPolicyRollout rollout_;
   std::vector<nn::Scalar> log_probs_;  // the behaviour policy's, per sample of the rollout
-  std::vector<std::uint8_t> blocked_;  // the moves masked, per sample (all 0 without the mask)
+  ActionShaping shaping_;              // mask_walls, per copy and per sample
   std::vector<int> order_;             // the rollout's samples, shuffled for each epoch
 };
 

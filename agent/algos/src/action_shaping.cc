@@ -1,0 +1,40 @@
+#include "svc/agent/action_shaping.h"
+
+#include "svc/agent/action_mask.h"
+
+namespace svc::agent {
+
+void ActionShaping::act(const Observations& observations, const FeatureSpec& features,
+                        nn::Matrix& logits) {
+  const auto copies = static_cast<std::size_t>(observations.count);
+  acting_blocked_.resize(copies);
+  acting_favoured_.assign(copies, 0);
+  for (int i = 0; i < observations.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    acting_blocked_[k] = blocked_moves(observations[i], features);
+    if (mask_walls_) mask_moves(logits, i, acting_blocked_[k]);
+    if (prior_ > 0) {
+      acting_favoured_[k] = compass_actions(observations[i], features);
+      favour_actions(logits, i, acting_favoured_[k], prior_);
+    }
+  }
+}
+
+void ActionShaping::keep(bool rollout_start) {
+  if (rollout_start) {
+    blocked_.clear();
+    favoured_.clear();
+  }
+  if (mask_walls_)
+    blocked_.insert(blocked_.end(), acting_blocked_.begin(), acting_blocked_.end());
+  else
+    blocked_.resize(blocked_.size() + acting_blocked_.size(), 0);
+  favoured_.insert(favoured_.end(), acting_favoured_.begin(), acting_favoured_.end());
+}
+
+void ActionShaping::apply(nn::Matrix& logits, Eigen::Index column, std::size_t sample) const {
+  mask_moves(logits, column, blocked_[sample]);
+  favour_actions(logits, column, favoured_[sample], prior_);
+}
+
+}  // namespace svc::agent
