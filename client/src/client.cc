@@ -104,12 +104,18 @@ struct Client::Impl {
   const v1::Response& await(std::uint64_t id, SteadyClock::time_point deadline, const char* what) {
     for (;;) {
       const auto left = deadline - SteadyClock::now();
-      if (left <= SteadyClock::duration::zero()) give_up(what);
+      // Past the deadline, a reply already here still came in time: the caller was busy
+      // between send_step() and receive_step() (a learner's update), not the server late.
+      const bool late = left <= SteadyClock::duration::zero();
       // A blocking receive bounded by ZMQ_RCVTIMEO: one wait, as cheap as a bare recv (a poll
       // first would cost extra system calls on every round trip).
-      socket.set(zmq::sockopt::rcvtimeo,
-                 static_cast<int>(std::chrono::ceil<std::chrono::milliseconds>(left).count()));
-      if (!socket.recv(reply)) continue;
+      socket.set(
+          zmq::sockopt::rcvtimeo,
+          late ? 0 : static_cast<int>(std::chrono::ceil<std::chrono::milliseconds>(left).count()));
+      if (!socket.recv(reply)) {
+        if (late) give_up(what);
+        continue;
+      }
       // A REQ-style envelope would put an empty frame first: the payload is the last frame.
       while (reply.more()) {
         if (!socket.recv(reply)) break;

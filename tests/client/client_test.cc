@@ -379,6 +379,22 @@ TEST_CASE("send_step and receive_step pipeline steps in order") {
   CHECK(client.ping() > 0ns);
 }
 
+// A learner updates between send_step and receive_step, and a slow update may outlast the
+// deadline: the reply that came meanwhile is the server's answer in time, not a timeout
+// (before, a ppo update of 2048 samples under an emulated CPU "lost the server" this way).
+TEST_CASE("a step reply that came while the caller was busy past the deadline is received") {
+  ServerProcess server(SVC_SERVER_BINARY);
+  svc::ClientOptions options;
+  options.deadline = 300ms;
+  svc::Client client(server.endpoint(), options);
+  const auto h = client.make(small_config(), 2, 1).handle;
+  client.reset(h);
+  client.send_step(h, std::vector<std::uint8_t>{0, 1});
+  std::this_thread::sleep_for(900ms);
+  CHECK(client.receive_step().num_copies == 2);
+  CHECK(client.ping() > 0ns);
+}
+
 TEST_CASE("step into a reused Batch gives what step by value gives, whatever the copy count") {
   ServerProcess server(SVC_SERVER_BINARY);
   svc::Client client(server.endpoint());
