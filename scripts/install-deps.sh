@@ -35,7 +35,8 @@ PYTHON_DEV_PACKAGES=(
   python3-venv python3-pip python3-setuptools python3-cloudpickle python3-typing-extensions
   python3-yaml
 )
-# scripts/container-check.sh runs the image's programs under an emulated Haswell and Nehalem.
+# scripts/container-check.sh runs the image's programs under an emulated Haswell and Nehalem,
+# and tests/agent/cli/isa_test.cc trains under an emulated Haswell.
 CONTAINER_CHECK_PACKAGES=(
   qemu-user
 )
@@ -49,7 +50,8 @@ case "${1:-all}" in
   build) PACKAGES=("${BUILD_PACKAGES[@]}") ;;
   server) PACKAGES=("${SERVER_LIBRARIES[@]}") ;;
   runtime) PACKAGES=("${SERVER_LIBRARIES[@]}" "${AGENT_LIBRARIES[@]}" "${PYTHON_PACKAGES[@]}") ;;
-  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}" "${PYTHON_DEV_PACKAGES[@]}") ;;
+  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}" "${PYTHON_DEV_PACKAGES[@]}"
+    "${CONTAINER_CHECK_PACKAGES[@]}") ;;
   container-check) PACKAGES=("${CONTAINER_CHECK_PACKAGES[@]}") ;;
   profile) PACKAGES=("${PROFILE_PACKAGES[@]}") ;;
   *) echo "usage: $0 [all|build|server|runtime|container-check|profile]" >&2; exit 2 ;;

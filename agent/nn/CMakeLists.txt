@@ -8,6 +8,7 @@ set(SVC_NN_SOURCES
   src/layer.cc
   src/sparse.cc
   src/init.cc
+  src/product_blocking.cc
   src/dense.cc
   src/split_dense.cc
   src/relu.cc

@@ -32,3 +32,17 @@ target_link_libraries(svc_agent_learning_tests PRIVATE svc_agent_test_support sv
 add_dependencies(svc_agent_learning_tests svc-server)
 svc_catch_tests(svc_agent_learning_tests TEST_PREFIX "agent learning: "
   PROPERTIES TIMEOUT 600 LABELS learning)
+
+# The same training on another CPU: svc-agent natively and under qemu-x86_64 -cpu Haswell
+# (Debian's qemu-user). Not in the sanitized pass (label isa): qemu does not run ASan's
+# shadow memory.
+find_program(SVC_QEMU_X86_64 qemu-x86_64)
+add_executable(svc_agent_isa_tests cli/isa_test.cc cli/agent_process.cc)
+target_include_directories(svc_agent_isa_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(svc_agent_isa_tests PRIVATE svc_agent_test_support svc_warnings)
+if(SVC_QEMU_X86_64)
+  target_compile_definitions(svc_agent_isa_tests PRIVATE SVC_QEMU_X86_64="${SVC_QEMU_X86_64}")
+endif()
+add_dependencies(svc_agent_isa_tests svc-server svc-agent)
+svc_catch_tests(svc_agent_isa_tests TEST_PREFIX "agent isa: " PROPERTIES TIMEOUT 900 LABELS isa)

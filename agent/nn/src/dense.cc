@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "svc/nn/product_blocking.h"
+
 namespace svc::nn {
 
 Dense::Dense(int inputs, int outputs, Init init, Rng& rng)
@@ -10,6 +12,7 @@ Dense::Dense(int inputs, int outputs, Init init, Rng& rng)
       weight_grad_(Matrix::Zero(outputs, inputs)),
       bias_grad_(Matrix::Zero(outputs, 1)) {
   if (inputs < 1 || outputs < 1) throw std::invalid_argument("dense: sizes must be positive");
+  use_fixed_product_blocking();
   initialize(weight_, init, rng);
 }
 

@@ -14,13 +14,17 @@
 
 namespace svc::agent::test {
 
-AgentProcess::AgentProcess(const std::vector<std::string>& args) {
+AgentProcess::AgentProcess(const std::vector<std::string>& args) : AgentProcess({}, args) {}
+
+AgentProcess::AgentProcess(const std::vector<std::string>& launcher,
+                           const std::vector<std::string>& args) {
   static int count = 0;
   log_path_ =
       (std::filesystem::temp_directory_path() /
        ("svc_agent_process_" + std::to_string(::getpid()) + "_" + std::to_string(count++) + ".log"))
           .string();
-  std::vector<std::string> argv = {SVC_AGENT_BINARY};
+  std::vector<std::string> argv = launcher;
+  argv.push_back(SVC_AGENT_BINARY);
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> cargv;
   for (auto& a : argv) cargv.push_back(a.data());

@@ -14,7 +14,9 @@ namespace svc::agent::test {
 class AgentProcess {
  public:
   explicit AgentProcess(const std::vector<std::string>& args);  // svc-agent args...
-  ~AgentProcess();                                              // SIGKILL if still running
+  // svc-agent run by another program, e.g. {"qemu-x86_64", "-cpu", "Haswell"}.
+  AgentProcess(const std::vector<std::string>& launcher, const std::vector<std::string>& args);
+  ~AgentProcess();  // SIGKILL if still running
   AgentProcess(const AgentProcess&) = delete;
   AgentProcess& operator=(const AgentProcess&) = delete;
 
