@@ -2,6 +2,7 @@
 // and the learning-curve CSV), --save-every leaves a whole checkpoint however the process
 // dies, a server killed and restarted under a run costs only the episodes in flight, and a
 // server that never comes back ends the run with its checkpoint saved, within the bound.
+#include <google/protobuf/util/message_differencer.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
@@ -17,6 +18,7 @@
 #include "server_fixture.h"
 #include "svc/checkpoint/v1/checkpoint.pb.h"
 #include "svc/nn/checkpoint.h"
+#include "training_checkpoint.h"
 #include "training_log.h"
 
 using namespace svc::agent;
@@ -131,6 +133,96 @@ TEST_CASE("train --resume continues a run: steps, updates, episodes and the CSV 
   REQUIRE(run_of(saved).episodes() == 8);
   fs::remove(ckpt);
   fs::remove(csv);
+}
+
+// What --resume guarantees, exactly. The agent comes back bit for bit - weights, optimiser
+// state, generators, replay memory or sample pool, counters - and so do the run's counters
+// and learning curve; and from there it trains exactly as the agent that saved it would have
+// on the same episodes. Not on the old episodes: the server lost those, so a resumed run
+// starts new ones, on the maps of continuation_seed(seed, steps) (continuation_seed.h), and
+// what was in flight is dropped (an a2c or ppo rollout not yet complete, reinforce's
+// unfinished episodes). The agent that was never saved here is given the same: its run
+// restarts its episodes at the same step, as a resume does, where nothing is in flight
+// (every 200-step episode has just ended, every rollout is complete).
+TEST_CASE("train --resume restores the agent exactly and trains on exactly as it would have") {
+  test::LocalServer server;
+  constexpr std::uint64_t kHalf = 800, kWhole = 1600;  // 200 and 400 steps of 4 copies
+  const std::vector<std::pair<std::string, std::vector<std::string>>> learners = {
+      {"a2c", {}},
+      {"ppo", {"n_steps=25"}},
+      {"reinforce", {"batch_steps=64"}},
+      {"svc-a2c", {"warmup=64", "memory=3000", "batch=32"}}};
+  for (const auto& [algo, params] : learners) {
+    DYNAMIC_SECTION(algo) {
+      RunOptions o = server.options(algo);
+      o.envs = 4;
+      o.seed = 3;
+      o.steps = kHalf;
+      for (const auto& p : params) o.parameters.set(p);
+      o.save = temp_path(algo + "_half.ckpt");
+      std::ostringstream out;
+      run_train(o, out);
+      RunOptions r = server.options(algo);  // what svc-agent takes from the checkpoint:
+      r.envs = o.envs;                      // the copies and the seed (main.cc)
+      r.seed = o.seed;
+      r.resume = o.save;
+      r.save = temp_path(algo + "_resumed.ckpt");
+      r.steps = kWhole;
+      run_train(r, out);
+      INFO(out.str());
+
+      // The same agent, never saved: trained to kHalf, then on to kWhole from new episodes.
+      svc::ClientOptions co;
+      co.client_name = "resume test";
+      ResilientVectorEnv env({server.process.endpoint()}, co, o.config, o.envs, o.seed);
+      AgentOptions ao;
+      ao.spec = env.spec();
+      ao.num_copies = o.envs;
+      ao.seed = o.seed;
+      ao.parameters = o.parameters;
+      auto agent = default_registry().make(algo, ao);
+      RunState state;
+      TrainOptions t;
+      t.seed = o.seed;
+      t.steps = kHalf;
+      train(*agent, env, t, state);
+      auto agent_state = [&] {
+        svc::nn::CheckpointWriter w;
+        agent->save(w);
+        return w.message();
+      };
+      // A checkpoint's agent part: all but what svc-agent adds (metadata, the run).
+      auto agent_part = [](const std::string& path) {
+        svc::checkpoint::v1::Checkpoint c = svc::nn::CheckpointReader(path).message();
+        c.clear_metadata();
+        c.clear_run();
+        return c;
+      };
+      using google::protobuf::util::MessageDifferencer;
+      const auto half = agent_state();
+      REQUIRE(MessageDifferencer::Equals(half, agent_part(o.save)));
+      t.steps = kWhole;
+      train(*agent, env, t, state);
+      const auto whole = agent_state();
+      REQUIRE_FALSE(MessageDifferencer::Equals(whole, half));  // it went on learning
+      REQUIRE(MessageDifferencer::Equals(whole, agent_part(r.save)));
+
+      // The run's counters and learning curve went on from the checkpoint's.
+      const svc::nn::CheckpointReader resumed(r.save);
+      const RunState saved = run_state_of(resumed);
+      REQUIRE(saved.steps == kWhole);
+      REQUIRE(resumed.message().run().target_steps() == kWhole);
+      REQUIRE(saved.window.total() == state.window.total());
+      REQUIRE(saved.window.total() == 8);  // two 200-step episodes of each copy
+      REQUIRE(saved.window.recent().size() == state.window.recent().size());
+      for (std::size_t i = 0; i < saved.window.recent().size(); ++i) {
+        REQUIRE(saved.window.recent()[i].episode_return == state.window.recent()[i].episode_return);
+        REQUIRE(saved.window.recent()[i].dirt_cleaned == state.window.recent()[i].dirt_cleaned);
+      }
+      fs::remove(o.save);
+      fs::remove(r.save);
+    }
+  }
 }
 
 TEST_CASE("train --resume refuses what it cannot continue, clearly") {
