@@ -322,9 +322,10 @@ TEST_CASE("A learner walled in on all four sides stops instead of bumping") {
   }
 }
 
-TEST_CASE("a2c and reinforce never walk into a wall they see: their moves into walls are masked") {
+TEST_CASE(
+    "a2c, ppo and reinforce never walk into a wall they see: their moves into walls are masked") {
   test::LocalServer server;
-  const std::string algo = GENERATE("a2c", "reinforce");
+  const std::string algo = GENERATE("a2c", "ppo", "reinforce");
   CAPTURE(algo);
   auto collisions = [&](const std::string& mask) {
     RunOptions e = server.options(algo);  // untrained: a near-uniform policy, as a random walk

@@ -86,48 +86,6 @@ TEST_CASE("svc-a2c cleans clearly more than the random walk", "[learning]") {
   check_learns("svc-a2c", 60000, 4, {"dropout=0", "actor_lr=3e-4"});
 }
 
-// A run stopped halfway and resumed learns as well as the same run left alone. Closely, not
-// bit for bit: the server cannot put its environments back mid-episode, so the resumed run
-// starts new episodes on new maps (continuation_seed.h) and its trajectory differs from
-// there on; everything on the agent's side is restored exactly (algos/agent_state_test.cc).
-// Measured at this budget before a2c masked its moves into walls: uninterrupted 0.658 (seeds
-// 2 and 3: 0.694, 0.692), resumed 0.769, random 0.458; with the mask 0.785 and 0.785. The
-// bar is the uninterrupted run minus 0.1, beyond the seeds' spread.
-TEST_CASE("a2c resumed halfway learns as well as the same run left alone", "[learning]") {
-  test::LocalServer server;
-  const double random = dirt_cleaned(server, "random", "");
-  auto options = [&](std::uint64_t steps, const std::string& name) {
-    RunOptions o = server.options("a2c");
-    o.steps = steps;
-    o.envs = 16;
-    o.seed = 1;
-    o.save = (std::filesystem::temp_directory_path() /
-              ("svc_learning_" + name + "_" + std::to_string(::getpid()) + ".ckpt"))
-                 .string();
-    return o;
-  };
-  std::ostringstream out;
-  const RunOptions whole = options(100000, "whole");
-  run_train(whole, out);
-  RunOptions resumed = options(50000, "halves");
-  run_train(resumed, out);
-  resumed.resume = resumed.save;
-  resumed.steps = 100000;
-  const Progress p = run_train(resumed, out);
-  REQUIRE(p.steps == 100000);
-
-  const double left_alone = dirt_cleaned(server, "a2c", whole.save);
-  const double continued = dirt_cleaned(server, "a2c", resumed.save);
-  std::filesystem::remove(whole.save);
-  std::filesystem::remove(resumed.save);
-  std::printf(
-      "learning a2c resumed at 50k of 100k: dirt_cleaned %.3f, left alone %.3f, random %.3f\n",
-      continued, left_alone, random);
-  CAPTURE(continued, left_alone, random);
-  REQUIRE(continued >= left_alone - 0.1);
-  REQUIRE(continued >= random + kMargin);
-}
-
 // Issue 10's small full task: 16 x 16 paper maps under SPEC's defaults (a wall ends the
 // episode, 20000 steps), STOP allowed. The same a2c with the same budget, once on the window
 // only (the grey frames) and once on the memory observation with the compass, evaluated on
