@@ -1,22 +1,29 @@
-"""The comparison's tables: every episode of every agent in one CSV, and the summary in
-Markdown (mean and 95 % interval of each of SPEC.md's episode metrics, per agent)."""
+"""The comparison's tables: every episode of every agent and training run in one CSV, the
+summary in Markdown (mean and 95 % interval of each of SPEC.md's episode metrics, per agent),
+and the statistics over training runs (IQM, stratified bootstrap intervals, probability of
+improvement) of the headline metrics."""
 
 import csv
 import math
 
+from . import aggregates
 from .stats import mean_ci95
 
 # SPEC.md's episode metrics are whatever columns `svc-agent eval --csv` writes after `agent`
 # and `seed`: svc-agent takes them from svc.proto, so a new metric needs no change here.
 ID_COLUMNS = ("agent", "seed")
-# The summary's columns, in the paper's order of importance: what it earned, how much of the
-# dirt it cleaned, with how many steps, and what it wasted on the way.
-SUMMARY_METRICS = [
-    "return", "dirt_cleaned", "efficiency", "wasted_moves", "heavy_entries", "collisions",
-    "coverage", "steps",
-]
+# compare.csv's columns before the metrics: which agent, which of its training runs (the
+# training seed; empty for an agent that does not train), which episode on which map.
+COMPARE_ID_COLUMNS = ("agent", "train_seed", "episode", "seed")
+# The paper's measure of a good cleaner: most of the dirt, with the fewest steps. These get
+# the statistics over training runs and the performance profiles.
+HEADLINE_METRICS = ("dirt_cleaned", "efficiency")
+# The agent every learner's probability of improvement is measured against.
+REFERENCE_AGENT = "greedy"
 # The full task's extra column: the share of episodes the agent ended by its own STOP.
 STOP_METRIC = "stopped"
+# Of the columns needed to tell a STOP from a wall or a truncation.
+STOP_INPUTS = ("steps", "collisions")
 
 
 class ReportError(Exception):
@@ -25,25 +32,31 @@ class ReportError(Exception):
 
 def episode_metrics(rows):
     """The metric columns of rows from read_eval_csv, in the CSV's order."""
-    return [c for c in rows[0] if c not in ("agent", "episode", "seed")] if rows else []
+    return [c for c in rows[0] if c not in COMPARE_ID_COLUMNS] if rows else []
 
 
-def read_eval_csv(path, agent):
-    """The rows of one `svc-agent eval --csv` file as dicts of floats (agent and seed kept):
-    every column but agent and seed is a metric, and the summary's must be among them."""
+def read_eval_csv(path, agent, train_seed=""):
+    """The rows of one `svc-agent eval --csv` file as dicts of floats (agent, seed and the
+    training seed of the run that was evaluated kept): every column but agent and seed is a
+    metric, and the headline metrics must be among them."""
     try:
         with open(path, newline="") as f:
             reader = csv.DictReader(f)
             columns = [c.strip() for c in (reader.fieldnames or [])]
             metrics = [c for c in columns if c not in ID_COLUMNS]
-            missing = [m for m in SUMMARY_METRICS if m not in columns]
+            missing = [m for m in HEADLINE_METRICS if m not in columns]
             if missing:
                 raise ReportError(f"{path}: no column {', '.join(missing)} "
                                   f"(columns: {', '.join(columns) or 'none'})")
+            clash = [m for m in metrics if m in COMPARE_ID_COLUMNS]
+            if clash:
+                raise ReportError(f"{path}: a metric named {', '.join(clash)} would clash with "
+                                  "compare.csv's own column")
             rows = []
             for i, raw in enumerate(reader):
                 raw = {(k or "").strip(): (v or "").strip() for k, v in raw.items()}
-                row = {"agent": agent, "episode": i, "seed": raw.get("seed", "")}
+                row = {"agent": agent, "train_seed": train_seed, "episode": i,
+                       "seed": raw.get("seed", "")}
                 for m in metrics:
                     try:
                         row[m] = float(raw[m])
@@ -64,9 +77,9 @@ def _number(x):
 
 
 def write_compare_csv(rows, path):
-    """compare.csv: agent, episode, seed and every metric; all agents' files must have the
-    same metrics (they come from the same svc-agent)."""
-    columns = ["agent", "episode", "seed"] + episode_metrics(rows)
+    """compare.csv: agent, train_seed, episode, seed and every metric; all agents' files must
+    have the same metrics (they come from the same svc-agent)."""
+    columns = list(COMPARE_ID_COLUMNS) + episode_metrics(rows)
     for r in rows:
         if set(r) != set(columns):
             raise ReportError(f"the episodes of {r['agent']} have the columns "
@@ -93,21 +106,46 @@ def ended_by_stop(row, max_steps, collision):
 
 def with_stop_share(rows, max_steps, collision):
     """The rows, each with the STOP_METRIC column (0 or 1) beside SPEC's metrics."""
+    missing = [c for c in STOP_INPUTS if rows and c not in rows[0]]
+    if missing:
+        raise ReportError(f"the evaluations have no column {', '.join(missing)}: the share "
+                          "of episodes ended by STOP cannot be told")
     return [dict(r, **{STOP_METRIC: ended_by_stop(r, max_steps, collision)}) for r in rows]
 
 
-def summarize(rows, agents, metrics=SUMMARY_METRICS):
-    """{agent: {metric: (mean, half width, n)}} for the agents in order. A 0/1 column's
-    mean is a share, and its interval the same Student's t one as the other columns'."""
+def summarize(rows, agents, metrics=None):
+    """{agent: {metric: (mean, half width, n)}} for the agents in order, over all of an
+    agent's episodes (every training run's); metrics: every metric column of the rows unless
+    given. A 0/1 column's mean is a share, and its interval the same Student's t one as the
+    other columns'. Each entry also keeps how many digits its values deserve."""
+    metrics = episode_metrics(rows) if metrics is None else metrics
     out = {}
     for agent in agents:
         mine = [r for r in rows if r["agent"] == agent]
         out[agent] = {m: mean_ci95([r[m] for r in mine]) for m in metrics}
-    return out
+    digits = {m: _digits(m, [r[m] for r in rows]) for m in metrics}
+    return Summary(out, digits)
 
 
-def _fmt(mean, half, metric):
-    digits = 3 if metric in ("dirt_cleaned", "efficiency", "coverage", STOP_METRIC) else 1
+class Summary(dict):
+    """summarize()'s {agent: {metric: (mean, half, n)}}, with the digits each metric is shown
+    with (its `digits`)."""
+
+    def __init__(self, entries, digits):
+        super().__init__(entries)
+        self.digits = digits
+
+
+def _digits(metric, values):
+    """Three decimals for shares and rates (a column whose values all lie in [0, 1] and are
+    not all whole, or the STOP share), one for counts and returns."""
+    finite = [v for v in values if not math.isnan(v)]
+    share = finite and all(0 <= v <= 1 for v in finite) and (
+        metric == STOP_METRIC or any(not float(v).is_integer() for v in finite))
+    return 3 if share else 1
+
+
+def _fmt(mean, half, digits):
     if math.isnan(mean):
         return "n/a"
     if math.isnan(half):
@@ -116,33 +154,157 @@ def _fmt(mean, half, metric):
 
 
 def summary_metrics(summary):
-    """The metrics of a summary, in its order (SUMMARY_METRICS, then any extra column)."""
-    return list(next(iter(summary.values()))) if summary else list(SUMMARY_METRICS)
+    """The metrics of a summary, in its order (the eval CSV's, then any extra column)."""
+    return list(next(iter(summary.values()))) if summary else []
 
 
 def markdown_table(summary):
     """One row per agent; each cell the mean ± the half width of its 95 % interval."""
     columns = summary_metrics(summary)
+    digits = getattr(summary, "digits", {})
     lines = ["| agent | episodes | " + " | ".join(columns) + " |",
              "|---|---:|" + "---:|" * len(columns)]
     for agent, metrics in summary.items():
         n = metrics[columns[0]][2]
-        cells = [_fmt(*metrics[m][:2], m) for m in columns]
+        cells = [_fmt(*metrics[m][:2], digits.get(m, 3)) for m in columns]
         lines.append(f"| {agent} | {n} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
-def write_markdown(summary, path, settings, notes=(), timings=None):
-    """compare.md: the table, then how it was made (every setting), how long each part took
-    (timings: Markdown text), then any notes."""
-    explain = ("Mean ± half width of the 95 % confidence interval (Student's t) over the "
-               "held-out episodes. `dirt_cleaned` is the share of the map's dirt cleaned, "
-               "`efficiency` dirt cells cleaned per step (at most 1): the paper's measure of a "
-               "good cleaner is both high.")
+def score_matrix(rows, agent, metric):
+    """(train seeds, maps' seeds, matrix (runs, maps)) of one agent's metric: a row per
+    training run in the order of its seeds, a column per map in the order of the episodes.
+    Every run must have played the same maps."""
+    mine = [r for r in rows if r["agent"] == agent]
+    seeds = sorted({r["train_seed"] for r in mine}, key=lambda s: (s == "", str(s).zfill(20)))
+    runs = []
+    maps = None
+    for s in seeds:
+        run = sorted((r for r in mine if r["train_seed"] == s), key=lambda r: r["episode"])
+        these = [r["seed"] for r in run]
+        if maps is None:
+            maps = these
+        elif these != maps:
+            raise ReportError(f"{agent}: the run of training seed {s} played other maps than "
+                              f"the run of seed {seeds[0]}")
+        runs.append([r[metric] for r in run])
+    return seeds, maps or [], runs
+
+
+def robust_summary(rows, agents, metrics=HEADLINE_METRICS, reference=REFERENCE_AGENT):
+    """The statistics over training runs, per agent and headline metric: {"agents": {agent:
+    {"runs": [train seeds], metric: {"mean": (point, low, high), "iqm": (...), "run_means":
+    [(seed, mean)]}}}, "improvement": {learner: {metric: (point, low, high)}}} with 95 %
+    stratified bootstrap intervals; "improvement" is P(learner > reference) for every agent
+    with training runs, when the reference agent is among the agents."""
+    out = {"agents": {}, "improvement": {}, "reference": None, "metrics": list(metrics)}
+    matrices = {}
+    for agent in agents:
+        entry = {}
+        for metric in metrics:
+            seeds, maps, m = score_matrix(rows, agent, metric)
+            matrices[agent, metric] = (maps, m)
+            entry["runs"] = seeds
+            entry[metric] = {
+                "mean": aggregates.interval(aggregates.mean, m),
+                "iqm": aggregates.interval(aggregates.iqm, m),
+                "run_means": list(zip(seeds, aggregates.run_means(m))),
+            }
+        out["agents"][agent] = entry
+    if reference in agents:
+        out["reference"] = reference
+        for agent in agents:
+            if agent == reference or out["agents"][agent]["runs"] == [""]:
+                continue  # a baseline: no training runs to speak of
+            out["improvement"][agent] = {}
+            for metric in metrics:
+                maps, x = matrices[agent, metric]
+                ref_maps, y = matrices[reference, metric]
+                if maps != ref_maps:
+                    raise ReportError(f"{agent} and {reference} played different maps")
+                out["improvement"][agent][metric] = aggregates.interval(
+                    aggregates.probability_of_improvement, x, y)
+    return out
+
+
+def _ci(point, low, high, digits, one_run):
+    if one_run:
+        return f"{point:.{digits}f}"
+    return f"{point:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def _spread(run_means, digits):
+    if len(run_means) < 2:
+        return "–"
+    (worst_seed, worst), (best_seed, best) = (min(run_means, key=lambda x: x[1]),
+                                              max(run_means, key=lambda x: x[1]))
+    return (f"{worst:.{digits}f} (seed {worst_seed}) – {best:.{digits}f} (seed {best_seed})")
+
+
+def robust_markdown(robust, digits=3):
+    """Two tables: per agent, the mean and IQM of each headline metric with their intervals
+    and the worst and best training run's mean; then each learner's probability of
+    improvement over the reference agent."""
+    metrics = robust["metrics"]
+    head = ["agent", "runs"]
+    for m in metrics:
+        head += [f"{m} mean", f"{m} IQM", f"{m}: worst – best run"]
+    lines = ["| " + " | ".join(head) + " |", "|---|---:|" + "---:|" * (len(head) - 2)]
+    for agent, entry in robust["agents"].items():
+        one = len(entry["runs"]) < 2
+        cells = [agent, str(len(entry["runs"]))]
+        for m in metrics:
+            e = entry[m]
+            cells += [_ci(*e["mean"], digits, one), _ci(*e["iqm"], digits, one),
+                      _spread(e["run_means"], digits)]
+        lines.append("| " + " | ".join(cells) + " |")
+    text = "\n".join(lines) + "\n"
+    if robust["improvement"]:
+        ref = robust["reference"]
+        lines = ["| learner | runs | " + " | ".join(f"P({m} > {ref})" for m in metrics) + " |",
+                 "|---|---:|" + "---:|" * len(metrics)]
+        for agent, entry in robust["improvement"].items():
+            runs = len(robust["agents"][agent]["runs"])
+            lines.append(f"| {agent} | {runs} | " + " | ".join(
+                _ci(*entry[m], 2, runs < 2) for m in metrics) + " |")
+        text += "\n" + "\n".join(lines) + "\n"
+    return text
+
+
+ROBUST_EXPLAINED = (
+    "Over all (training run × held-out map) scores of each agent: the mean and the "
+    "interquartile mean (IQM: the mean of the middle half of the scores, robust to a few "
+    "outlying runs or maps), each with its 95 % stratified bootstrap interval "
+    f"({aggregates.BOOTSTRAP_RESAMPLES} resamples, seed {aggregates.BOOTSTRAP_SEED}: each "
+    "map's training runs drawn with replacement, maps never mixed), so the interval says how "
+    "much another set of training seeds could move the figure on these maps; and the worst "
+    "and best training run's mean. An agent with one run (a baseline, or `--seeds 1`) has "
+    "nothing to resample: its figures stand without an interval, and the table of every "
+    "metric below gives the spread over maps. `P(m > greedy)` is the probability of "
+    "improvement: the chance that a run of the learner scores higher than greedy on a map "
+    "drawn from the held-out ones (ties count one half; 0.5 is a draw), with its interval.")
+
+
+def write_markdown(summary, path, settings, notes=(), timings=None, robust=None,
+                   profiles=()):
+    """compare.md: the statistics over training runs (robust: robust_summary's), the table of
+    every metric, then how it was made (every setting), how long each part took (timings:
+    Markdown text), then any notes; profiles: the performance-profile images to link."""
+    explain = ("Mean ± half width of the 95 % confidence interval (Student's t) over every "
+               "held-out episode of every training run. `dirt_cleaned` is the share of the "
+               "map's dirt cleaned, `efficiency` dirt cells cleaned per step (at most 1): the "
+               "paper's measure of a good cleaner is both high.")
     if STOP_METRIC in summary_metrics(summary):
         explain += (f" `{STOP_METRIC}` is the share of episodes the agent ended by its own "
                     "STOP (not at a wall, not truncated at max_steps).")
-    parts = ["# Agents compared\n", explain + "\n", markdown_table(summary), "\n## Settings\n"]
+    parts = ["# Agents compared\n"]
+    if robust:
+        parts += ["## Over training runs\n", ROBUST_EXPLAINED + "\n", robust_markdown(robust)]
+        if profiles:
+            parts.append("Performance profiles (the share of runs' scores above each "
+                         "threshold, with 95 % bands): " + ", ".join(
+                             f"[{name}]({name})" for name in profiles) + ".\n")
+    parts += ["## Every metric\n", explain + "\n", markdown_table(summary), "\n## Settings\n"]
     parts += [f"- {k}: {v}" for k, v in settings.items()]
     if timings:
         parts += ["\n## Time\n", timings]

@@ -1,12 +1,25 @@
 """Running the comparison's programs: finding them, a server of our own on a free loopback
 port, and the agents' processes with their output forwarded line by line."""
 
+import ctypes
 import os
 import shlex
+import signal
 import socket
 import subprocess
 import threading
 import time
+
+# Loaded once here, not in the child between fork and exec, where loading a library could
+# wait for a lock another thread held at the fork.
+_LIBC = ctypes.CDLL(None, use_errno=True)
+_PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent():
+    """Popen's preexec_fn: the child gets SIGKILL when the thread that started it dies, so a
+    comparison or a Dask worker killed outright leaves no svc-server or svc-agent behind."""
+    _LIBC.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
 
 
 class StageError(Exception):
@@ -80,14 +93,14 @@ class Server:
         self._log = open(self.log_path, "w")
         self.command = command
         self.process = subprocess.Popen(command, stdout=self._log, stderr=subprocess.STDOUT,
-                                        stdin=subprocess.DEVNULL)
+                                        stdin=subprocess.DEVNULL, preexec_fn=die_with_parent)
         # Ready when its port takes a TCP connection (ZeroMQ listens as soon as it binds).
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if self.process.poll() is not None:
                 raise StageError("server", f"svc-server exited with status "
                                  f"{self.process.returncode} at start", command,
-                                 _tail(self.log_path))
+                                 tail(self.log_path))
             try:
                 with socket.create_connection(("127.0.0.1", port), timeout=0.5):
                     return self.endpoint
@@ -95,7 +108,7 @@ class Server:
                 time.sleep(0.1)
         self.stop()
         raise StageError("server", f"svc-server did not listen on {self.endpoint} within "
-                         f"{timeout:.0f} s", command, _tail(self.log_path))
+                         f"{timeout:.0f} s", command, tail(self.log_path))
 
     def stop(self):
         p = self.process
@@ -112,7 +125,7 @@ class Server:
             self._log = None
 
 
-def _tail(path, lines=15):
+def tail(path, lines=15):
     try:
         with open(path, errors="replace") as f:
             return [line.rstrip("\n") for line in f.readlines()[-lines:]]
@@ -121,14 +134,21 @@ def _tail(path, lines=15):
 
 
 class Task:
-    """One program run of a stage: its command, log file and the prefix of its lines."""
+    """One program run of a stage: its command, log file and the prefix of its lines; the
+    files under the output directory it reads (inputs) and writes (outputs), which a task run
+    elsewhere (compare.cluster) takes along and brings back. Once run: where (worker), when
+    (started_at, Unix time), for how long (seconds) and in how many attempts."""
 
-    def __init__(self, stage, command, log_path, prefix, timeout):
+    def __init__(self, stage, command, log_path, prefix, timeout, inputs=(), outputs=()):
         self.stage, self.command, self.log_path = stage, command, log_path
         self.prefix, self.timeout = prefix, timeout
+        self.inputs, self.outputs = list(inputs), list(outputs)
         self.process = None
         self.error = None
         self.seconds = None
+        self.started_at = None
+        self.worker = None
+        self.attempts = 0
 
 
 def _forward(task, quiet_after):
@@ -163,13 +183,30 @@ def _forward(task, quiet_after):
             print(f"  [{task.prefix}] {buffer.decode(errors='replace').rstrip()}", flush=True)
 
 
-def run_tasks(tasks, jobs, quiet_after=1.0):
+class LocalRunner:
+    """Runs tasks on this machine, as child processes; `done(task)` is called as each one
+    ends well (the record of tasks.csv)."""
+
+    def __init__(self, done=None):
+        self.done = done
+
+    def run_tasks(self, tasks, jobs):
+        run_tasks(tasks, jobs, done=self.done)
+
+    def run_chains(self, chains, jobs):
+        run_chains(chains, jobs, done=self.done)
+
+    def close(self):
+        pass
+
+
+def run_tasks(tasks, jobs, quiet_after=1.0, done=None):
     """Runs the tasks, `jobs` at a time; the first failure stops the others and is raised.
     Each task's wall seconds are left in its `seconds`."""
-    run_chains([[t] for t in tasks], jobs, quiet_after)
+    run_chains([[t] for t in tasks], jobs, quiet_after, done)
 
 
-def run_chains(chains, jobs, quiet_after=1.0):
+def run_chains(chains, jobs, quiet_after=1.0, done=None):
     """Runs chains of tasks, `jobs` chains at a time; the tasks of a chain one after the other
     (a curriculum: each stage starts from the checkpoint of the one before). The first
     failure stops everything and is raised."""
@@ -191,7 +228,7 @@ def run_chains(chains, jobs, quiet_after=1.0):
                         t.process.wait()
                         t.thread.join(timeout=5)
                         failure = StageError(t.stage, f"no result within {t.timeout:.0f} s",
-                                             t.command, _tail(t.log_path))
+                                             t.command, tail(t.log_path))
                         break
                     continue
                 t.thread.join(timeout=10)
@@ -199,9 +236,12 @@ def run_chains(chains, jobs, quiet_after=1.0):
                 running.remove(entry)
                 if code != 0:
                     failure = StageError(t.stage, f"exit status {code} (log: {t.log_path})",
-                                         t.command, _tail(t.log_path))
+                                         t.command, tail(t.log_path))
                     break
+                t.worker, t.attempts = "local", 1
                 say(f"{t.stage}: done in {t.seconds:.1f} s")
+                if done:
+                    done(t)
                 if rest:  # the chain's next task takes this one's place at once
                     running.append((_start(rest.pop(0), quiet_after), rest))
     finally:
@@ -222,10 +262,12 @@ def _start(t, quiet_after):
     say(f"{t.stage}: {shlex.join(t.command)}")
     try:
         t.process = subprocess.Popen(t.command, stdout=subprocess.PIPE,
-                                     stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+                                     stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                     preexec_fn=die_with_parent)
     except OSError as e:
         raise StageError(t.stage, f"cannot start: {e.strerror}", t.command)
     t.started = time.monotonic()
+    t.started_at = time.time()
     t.thread = threading.Thread(target=_forward, args=(t, quiet_after), daemon=True)
     t.thread.start()
     return t

@@ -1,6 +1,8 @@
 """How long the comparison took, per stage and per training, in wall seconds: so that how
-the run's budget is divided is read off the run itself."""
+the run's budget is divided is read off the run itself; and where each program ran."""
 
+import csv
+import datetime
 from dataclasses import dataclass, field
 
 
@@ -25,3 +27,25 @@ class Timings:
                  for name, seconds, part in self.entries]
         rows.append(f"| **total** | **{self.total():.1f}** |")
         return "\n".join(rows) + "\n"
+
+
+class TaskLog:
+    """tasks.csv: one row per program run as it ends well (a training stage, an evaluation, a
+    film): its name, the worker that ran it ("local" on this machine), when it started (UTC),
+    its wall seconds there and in how many attempts (more than one: a worker died running
+    it, and it ran again elsewhere). Written as the run goes, so a run that stops keeps the
+    record of what it finished."""
+
+    COLUMNS = ["task", "worker", "start", "seconds", "attempts"]
+
+    def __init__(self, path):
+        self.path = path
+        with open(path, "w", newline="") as f:
+            csv.writer(f).writerow(self.COLUMNS)
+
+    def add(self, task):
+        start = datetime.datetime.fromtimestamp(task.started_at, datetime.timezone.utc)
+        with open(self.path, "a", newline="") as f:
+            csv.writer(f).writerow([task.stage, task.worker,
+                                    start.isoformat(timespec="milliseconds"),
+                                    f"{task.seconds:.2f}", task.attempts])

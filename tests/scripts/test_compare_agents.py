@@ -3,6 +3,7 @@ and the whole script on stand-in programs (tests/scripts/fake_build), including 
 fails and arguments that are wrong. Run with Debian's /usr/bin/python3."""
 
 import csv
+import json
 import os
 import re
 import socket
@@ -19,7 +20,7 @@ sys.path.insert(0, os.path.join(ROOT, "scripts"))
 sys.path.insert(0, HERE)
 
 from check_outputs import check_outputs  # noqa: E402
-from compare import plots, report, stats  # noqa: E402
+from compare import plots, report, reproduction, stats  # noqa: E402
 
 AGENTS = ["random", "greedy", "reinforce", "svc-a2c", "a2c"]
 # The metrics of the synthetic episodes, as svc-agent eval --csv writes them.
@@ -72,23 +73,47 @@ class Tables(unittest.TestCase):
         rows = []
         for a in AGENTS:
             write_eval_csv(self.path(f"{a}.csv"), a, 6)
-            rows += report.read_eval_csv(self.path(f"{a}.csv"), a)
+            rows += report.read_eval_csv(self.path(f"{a}.csv"), a,
+                                         "" if a in ("random", "greedy") else 1)
         report.write_compare_csv(rows, self.path("compare.csv"))
+        with open(self.path("compare.csv"), newline="") as f:
+            table = list(csv.reader(f))
+        # The eval CSV's metrics, in its order, after compare.csv's own columns.
+        self.assertEqual(table[0], ["agent", "train_seed", "episode", "seed"] + METRICS)
+        self.assertEqual(table[1][:4], ["random", "", "0", "100"])
+        self.assertEqual(table[-1][:4], ["a2c", "1", "5", "105"])
         summary = report.summarize(rows, AGENTS)
+        self.assertEqual(list(summary["greedy"]), METRICS)
         self.assertAlmostEqual(summary["greedy"]["dirt_cleaned"][0], 12.5 / 50)
+        robust = report.robust_summary(rows, AGENTS)
         report.write_markdown(summary, self.path("compare.md"), {"maps": "synthetic"},
-                              ["a note"])
+                              ["a note"], robust=robust, profiles=["profile_efficiency.png"])
+        with open(self.path("compare.md")) as f:
+            md = f.read()
+        header = next(x for x in md.splitlines() if x.startswith("| agent | episodes |"))
+        self.assertEqual(header, "| agent | episodes | " + " | ".join(METRICS) + " |")
+        # Digits from the values: shares and rates three, counts one.
+        greedy = next(x for x in md.splitlines() if x.startswith("| greedy | 6 |"))
+        self.assertIn("| 0.250 ± ", greedy)  # dirt_cleaned
+        self.assertIn("| 12.5 ± ", greedy)  # cleaned
+        self.assertIn("| agent | runs | dirt_cleaned mean |", md)
+        self.assertIn("[profile_efficiency.png](profile_efficiency.png)", md)
         log = self.path("train.csv")
         with open(log, "w") as f:
             f.write("steps,mean_return,dirt_cleaned\n0,-5,0.1\n100,-3,0.2\n200,nan,0.3\n")
-        logs = {"a2c": report.read_training_log(log), "reinforce": None}
-        self.assertEqual(logs["a2c"][0], [0.0, 100.0, 200.0])
+        logs = {"a2c": [report.read_training_log(log)], "reinforce": [None]}
+        self.assertEqual(logs["a2c"][0][0], [0.0, 100.0, 200.0])
         plots.plot_figure7(summary, logs, self.path("compare.png"), title="synthetic")
-        check_outputs(self, self.dir.name, AGENTS, 6)
+        plots.plot_profile(rows, AGENTS, "efficiency", self.path("profile_efficiency.png"))
+        from PIL import Image
+        for name in ("compare.png", "profile_efficiency.png"):
+            with Image.open(self.path(name)) as im:
+                self.assertEqual(im.format, "PNG")
+                self.assertGreater(im.size[0], 400)
 
     def test_a_bad_eval_csv_is_a_clear_error(self):
         write_eval_csv(self.path("short.csv"), "a2c", 3, columns=["agent", "seed", "steps"])
-        with self.assertRaisesRegex(report.ReportError, "no column return"):
+        with self.assertRaisesRegex(report.ReportError, "no column dirt_cleaned, efficiency"):
             report.read_eval_csv(self.path("short.csv"), "a2c")
         with open(self.path("text.csv"), "w") as f:
             f.write(",".join(METRICS) + "\n" + ",".join(["x"] * 11) + "\n")
@@ -136,6 +161,46 @@ class ScriptOnStandIns(unittest.TestCase):
             md = f.read()
         self.assertIn("seeds 1000001..1000004", md)  # held out: disjoint from training 1..16
 
+    def test_several_training_seeds(self):
+        out = os.path.join(self.dir.name, "results")
+        r = run_script(self.TINY + ["--out", out, "--seeds", "3", "--agents",
+                                    "random,greedy,reinforce,a2c"])
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        agents = ["random", "greedy", "reinforce", "a2c"]
+        check_outputs(self, out, agents, 4, films=agents, seeds=3)
+        # Training seeds far apart, each run's copies (16) in a range of their own.
+        with open(os.path.join(out, "compare.csv"), newline="") as f:
+            seeds = sorted({int(x["train_seed"]) for x in csv.DictReader(f) if x["train_seed"]})
+        self.assertEqual(seeds, [1, 10001, 20001])
+        for a in ("reinforce", "a2c"):
+            for seed in seeds:
+                self.assertIn(f"--seed {seed} --save {out}/models/{a}.seed{seed}.ckpt", r.stdout)
+                self.assertTrue(os.path.isfile(os.path.join(out, "eval", f"{a}.seed{seed}.csv")))
+        with open(os.path.join(out, "compare.md")) as f:
+            md = f.read()
+        self.assertIn("3 runs (training seeds 1, 10001, 20001) of 16 copies each, seeds "
+                      "1..16, 10001..10016, 20001..20016", md)
+        # The stand-in's runs differ by their seed, so the learners' intervals are not points.
+        a2c = next(x for x in md.splitlines() if x.startswith("| a2c | 3 |"))
+        point, low, high = map(float, a2c.split("|")[3].replace("[", "").replace(
+            "]", "").replace(",", "").split())
+        self.assertLess(low, high)
+        self.assertTrue(low <= point <= high)
+
+    def test_the_end_says_whether_it_reproduced_the_reference(self):
+        out = os.path.join(self.dir.name, "first")
+        args = self.TINY + ["--seeds", "2", "--no-film", "--agents", "greedy,a2c"]
+        r = run_script(args + ["--out", out, "--reference", os.path.join(self.dir.name, "none")])
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn("reproduction: not checked: there is no "
+                      + os.path.join(self.dir.name, "none", "compare.csv"), r.stdout)
+        # The same command again, into the reference itself: read before it is written over.
+        r = run_script(args + ["--out", out, "--reference", out])
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn("reproduction: compare.csv is identical to "
+                      + os.path.join(out, "compare.csv") + " (12 rows)", r.stdout)
+
+
     def test_a_failing_stage_names_itself_and_its_command(self):
         r = run_script(self.TINY + ["--out", os.path.join(self.dir.name, "r")],
                        env={"FAKE_SVC_AGENT_FAIL": "eval:greedy"})
@@ -163,6 +228,63 @@ class ScriptOnStandIns(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         self.assertNotIn("train:", r.stdout)
         check_outputs(self, out, ["random", "greedy"], 4)
+
+
+class Reproduction(unittest.TestCase):
+    """The verdict on a made-up reference: identical, rows that differ, other settings."""
+
+    SETTINGS = {"task": "horizon", "episodes": 2, "seeds": 1,
+                "trainings": {"a2c": {"envs": 16, "stages": [[100, 100, 6000000]]}}}
+    ROWS = [["agent", "train_seed", "episode", "seed", "dirt_cleaned"],
+            ["greedy", "", "0", "1000001", "0.5"], ["greedy", "", "1", "1000002", "0.25"],
+            ["a2c", "1", "0", "1000001", "0.125"], ["a2c", "1", "1", "1000002", "0.375"]]
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.addCleanup(self.dir.cleanup)
+        self.ref = os.path.join(self.dir.name, "ref")
+        os.makedirs(self.ref)
+        self.write(os.path.join(self.ref, "compare.csv"), self.ROWS)
+        reproduction.write_settings(self.ref, self.SETTINGS, "scripts/compare_agents")
+        self.mine = os.path.join(self.dir.name, "compare.csv")
+
+    def write(self, path, rows):
+        with open(path, "w", newline="") as f:
+            csv.writer(f).writerows(rows)
+
+    def verdict(self, rows, settings=None):
+        self.write(self.mine, rows)
+        return reproduction.verdict(self.mine, settings or self.SETTINGS,
+                                    reproduction.load(self.ref))
+
+    def test_identical(self):
+        self.assertTrue(self.verdict(self.ROWS).endswith("is identical to "
+                                                         f"{self.ref}/compare.csv (4 rows)"))
+
+    def test_rows_that_differ_are_counted(self):
+        rows = [list(r) for r in self.ROWS]
+        rows[3][4] = "0.126"  # a value
+        self.assertTrue(self.verdict(rows).endswith("differs from "
+                                                    f"{self.ref}/compare.csv in 1 row of 4"))
+        rows = rows[:-1]  # and a missing row
+        self.assertTrue(self.verdict(rows).endswith("in 2 rows of 4"))
+        other_columns = [r[:-1] for r in self.ROWS]
+        self.assertTrue(self.verdict(other_columns).endswith("in 4 rows of 4"))
+
+    def test_other_settings_are_not_comparable(self):
+        settings = json.loads(json.dumps(self.SETTINGS))
+        settings["episodes"] = 100
+        settings["trainings"]["a2c"]["envs"] = 8
+        text = self.verdict(self.ROWS, settings)
+        self.assertIn("not comparable with " + os.path.join(self.ref, "compare.csv"), text)
+        self.assertIn("episodes 100 here, 2 there", text)
+        self.assertIn("the training plans of a2c differ", text)
+
+    def test_a_reference_without_its_settings_is_not_guessed(self):
+        os.remove(os.path.join(self.ref, "compare.settings.json"))
+        text = self.verdict(self.ROWS)
+        self.assertIn("not checked", text)
+        self.assertIn("has no compare.settings.json beside it", text)
 
 
 if __name__ == "__main__":

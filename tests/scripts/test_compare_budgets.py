@@ -113,8 +113,8 @@ class StopShare(unittest.TestCase):
         rows = self.rows([(120, 0), (300, 1), (1000, 0), (40, 0)])
         flags = [report.ended_by_stop(r, 1000, "terminate") for r in rows]
         self.assertEqual(flags, [1.0, 0.0, 0.0, 1.0])
-        summary = report.summarize(report.with_stop_share(rows, 1000, "terminate"), ["a2c"],
-                                   report.SUMMARY_METRICS + [report.STOP_METRIC])
+        summary = report.summarize(report.with_stop_share(rows, 1000, "terminate"), ["a2c"])
+        self.assertEqual(list(summary["a2c"]), report.episode_metrics(rows) + [report.STOP_METRIC])
         mean, half, n = summary["a2c"][report.STOP_METRIC]
         self.assertEqual((mean, n), (0.5, 4))
         # Student's t with 3 degrees of freedom over 1, 0, 0, 1: sd = sqrt(1/3).
@@ -210,6 +210,41 @@ class CommandLines(unittest.TestCase):
             done += round(1000 * s.steps / total)
             expected.append(done)
         self.assertEqual(steps, expected)
+
+    def test_training_runs_get_seed_ranges_of_their_own(self):
+        commands = dry_run("--seeds", "3", "--agents", "greedy,a2c,reinforce")
+        stride = self.script.TRAIN_SEED_STRIDE
+        trains = {s: argv for s, argv in commands.items() if s.startswith("train")}
+        self.assertEqual(sorted(trains), sorted(f"train {a} seed {1 + k * stride}"
+                                                for a in ("a2c", "reinforce") for k in range(3)))
+        copies = []
+        for argv in trains.values():
+            seed, envs = int(value(argv, "--seed")), int(value(argv, "--envs"))
+            copies.append(range(seed, seed + envs))
+            # Each run evaluated from its own checkpoint.
+            algo = value(argv, "--algo")
+            self.assertEqual(value(commands[f"eval {algo} seed {seed}"], "--load"),
+                             value(argv, "--save"))
+        # Copy i of a handle made with seed s plays seed s + i: a run's copies never share a
+        # seed with another run of the same learner, nor any copy an evaluation map.
+        for algo in ("a2c", "reinforce"):
+            mine = [set(range(int(value(a, "--seed")), int(value(a, "--seed"))
+                              + int(value(a, "--envs"))))
+                    for s, a in trains.items() if value(a, "--algo") == algo]
+            self.assertEqual(len(set.union(*mine)), sum(len(m) for m in mine))
+        eval_seed = int(value(commands["eval greedy"], "--seed"))
+        self.assertTrue(all(c.stop <= eval_seed for c in copies))
+        self.assertEqual(len({value(a, "--seed") for s, a in commands.items()
+                              if s.startswith("eval")}), 1)
+
+    def test_too_many_seeds_or_copies_are_clear_errors(self):
+        for args, message in ((["--seeds", "0"], "--seeds must be at least 1"),
+                              (["--seeds", "101"], "would reach the evaluation's"),
+                              (["--envs", "10001"], "--envs must be at most 10000")):
+            r = subprocess.run(["/usr/bin/python3", SCRIPT, "--dry-run", *args],
+                               capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn(message, r.stderr)
 
     def test_deterministic_reaches_the_learners_evaluations_only(self):
         plain = dry_run("--agents", "greedy,a2c")
