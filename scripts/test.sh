@@ -5,7 +5,8 @@
 #   3. the test suite again, built with AddressSanitizer and UndefinedBehaviorSanitizer, all
 #      but the six learning tests (label `learning`): sanitized, their training budgets take
 #      ten times longer (reinforce: 562 s), and the same agent code runs sanitized in the
-#      agent tests, which train and evaluate every agent against a real server.
+#      agent tests, which train and evaluate every agent against a real server; and but the
+#      comparison on a Dask cluster (label `cluster`), which tests the script's orchestration.
 # SVC_QUICK=1 runs only the first. Extra arguments go to the first build's cmake.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,4 +26,4 @@ SVC_BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo
   -DSVC_SANITIZE=ON -DSVC_BUILD_BENCH=OFF
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-(cd build-asan && ctest --output-on-failure --timeout 1800 -j "$jobs" -LE learning)
+(cd build-asan && ctest --output-on-failure --timeout 1800 -j "$jobs" -LE 'learning|cluster')

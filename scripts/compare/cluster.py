@@ -10,9 +10,11 @@ attempts are counted (each attempt announces itself as an event). The cluster go
 (the scheduler lost, or no worker left for `lost_after` seconds): ClusterLost, naming what
 finished (its files are in the output directory) and what did not."""
 
+import logging
 import os
 import time
 import uuid
+import warnings
 
 from . import remote
 from .runner import StageError, say
@@ -40,9 +42,18 @@ def connect(address, timeout=30):
         raise StageError("cluster", f"--cluster needs Dask distributed ({e}); install Debian's "
                          "python3-distributed here and on every worker")
     import compare
+    # A task carries its input files (a checkpoint is a few MiB) in itself rather than
+    # scattered to one worker: if that worker died, a retry elsewhere would have lost them.
+    warnings.filterwarnings("ignore", message="Large object of size", category=UserWarning)
+    # This runner says what became of the cluster; Dask's client would add a traceback of
+    # each attempt to reconnect to a scheduler that is gone.
+    logging.getLogger("distributed.client").setLevel(logging.CRITICAL)
+    # The package for what run_task calls, and its own module by name: Dask hands a function
+    # to cloudpickle only when the function's module itself is registered.
     cloudpickle.register_pickle_by_value(compare)
+    cloudpickle.register_pickle_by_value(remote)
     try:
-        return distributed.Client(address, timeout=timeout, set_as_default=False)
+        return distributed.Client(address, timeout=timeout)
     except (OSError, TimeoutError) as e:
         raise StageError("cluster", f"no Dask scheduler answers at {address} within "
                          f"{timeout} s ({e})")
@@ -59,6 +70,7 @@ class ClusterRunner:
         self.topic = f"svc-compare-{uuid.uuid4().hex[:12]}"
         self.finished = []  # every task that came back well, over the whole run
         self.remaining = []  # the stages not yet reached, for the message if the cluster goes
+        self.gone = False
 
     def workers(self):
         return sorted(self.client.scheduler_info().get("workers", {}))
@@ -81,10 +93,12 @@ class ClusterRunner:
         def unfinished():
             return ([t.stage for t, _ in pending.values()]
                     + [t.stage for _, rest in pending.values() for t in rest]
-                    + self.remaining)
+                    + [f"the stage {s}" for s in self.remaining])
 
         def lost(why):
-            self.client.cancel(list(pending))
+            self.gone = True  # nothing to cancel there: asking would wait for a reconnection
+            # Dask's own account of its attempts to reconnect would bury ours.
+            logging.getLogger("distributed").setLevel(logging.CRITICAL)
             raise ClusterLost(self.address, why, [t.stage for t in self.finished], unfinished(),
                               self.out)
 
@@ -128,7 +142,7 @@ class ClusterRunner:
                     if rest:
                         self._submit(rest.pop(0), rest, pending)
         finally:
-            if pending:
+            if pending and not self.gone:
                 try:
                     self.client.cancel(list(pending))
                 except Exception:  # noqa: BLE001 - the scheduler may be gone already
@@ -180,6 +194,6 @@ class ClusterRunner:
 
     def close(self):
         try:
-            self.client.close(timeout=10)
+            self.client.close(timeout=1 if self.gone else 10)
         except Exception:  # noqa: BLE001 - closing a client of a scheduler that is gone
             pass

@@ -78,7 +78,7 @@ def run_task(spec, inputs):
         log = os.path.join(root, spec["log"])
         with open(log, "wb") as f:
             p = subprocess.Popen(argv, stdout=f, stderr=subprocess.STDOUT,
-                                 stdin=subprocess.DEVNULL, preexec_fn=die_with_parent)
+                                 stdin=subprocess.DEVNULL, preexec_fn=die_with_parent())
             try:
                 result["returncode"] = p.wait(timeout=spec["timeout"])
             except subprocess.TimeoutExpired:

@@ -10,16 +10,20 @@ import subprocess
 import threading
 import time
 
-# Loaded once here, not in the child between fork and exec, where loading a library could
-# wait for a lock another thread held at the fork.
-_LIBC = ctypes.CDLL(None, use_errno=True)
 _PR_SET_PDEATHSIG = 1
 
 
 def die_with_parent():
-    """Popen's preexec_fn: the child gets SIGKILL when the thread that started it dies, so a
-    comparison or a Dask worker killed outright leaves no svc-server or svc-agent behind."""
-    _LIBC.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    """A preexec_fn for Popen: the child gets SIGKILL when the thread that started it dies,
+    so a comparison or a Dask worker killed outright leaves no svc-server or svc-agent
+    behind. The C library is looked up here, in the parent, not in the child between fork
+    and exec, where loading it could wait for a lock another thread held at the fork."""
+    prctl = ctypes.CDLL(None, use_errno=True).prctl
+
+    def set_death_signal():
+        prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+
+    return set_death_signal
 
 
 class StageError(Exception):
@@ -93,7 +97,7 @@ class Server:
         self._log = open(self.log_path, "w")
         self.command = command
         self.process = subprocess.Popen(command, stdout=self._log, stderr=subprocess.STDOUT,
-                                        stdin=subprocess.DEVNULL, preexec_fn=die_with_parent)
+                                        stdin=subprocess.DEVNULL, preexec_fn=die_with_parent())
         # Ready when its port takes a TCP connection (ZeroMQ listens as soon as it binds).
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
@@ -263,7 +267,7 @@ def _start(t, quiet_after):
     try:
         t.process = subprocess.Popen(t.command, stdout=subprocess.PIPE,
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                     preexec_fn=die_with_parent)
+                                     preexec_fn=die_with_parent())
     except OSError as e:
         raise StageError(t.stage, f"cannot start: {e.strerror}", t.command)
     t.started = time.monotonic()

@@ -7,6 +7,12 @@ add_test(NAME compare_agents.stand_ins
   COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_agents.py)
 set_tests_properties(compare_agents.stand_ins PROPERTIES TIMEOUT 300)
 
+# The statistics over training runs (IQM, stratified bootstrap, probability of improvement,
+# performance profiles) against hand-computed values.
+add_test(NAME compare_agents.aggregates
+  COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_aggregates.py)
+set_tests_properties(compare_agents.aggregates PROPERTIES TIMEOUT 120)
+
 # Budgets, tasks and the STOP share: the command lines of a dry run on the real svc-agent
 # (on the stand-ins when the agents are not built).
 if(TARGET svc-agent)
@@ -27,4 +33,15 @@ if(TARGET svc-server AND TARGET svc-agent)
             ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/compare_results)
   # The Python client (for the fallback film) lives in <build>/python once built.
   set_tests_properties(compare_agents.end_to_end PROPERTIES TIMEOUT 900)
+endif()
+
+# --cluster on a real Dask scheduler and two workers on loopback: the same compare.csv as a
+# local run, a worker SIGKILLed mid-task, the scheduler lost. Label `cluster`: the sanitized
+# pass of scripts/test.sh leaves it out (it tests the script's orchestration; the agents'
+# code runs sanitized in their own tests).
+if(TARGET svc-server AND TARGET svc-agent)
+  add_test(NAME compare_agents.cluster
+    COMMAND ${SVC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_cluster.py
+            ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/compare_cluster_results)
+  set_tests_properties(compare_agents.cluster PROPERTIES TIMEOUT 900 LABELS cluster)
 endif()
