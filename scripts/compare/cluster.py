@@ -87,8 +87,7 @@ class ClusterRunner:
 
         pending = {}  # future: (task, the rest of its chain)
         chains = [list(c) for c in chains if c]
-        total = sum(len(c) for c in chains)
-        outcome = {"done": 0}
+        total, landed = sum(len(c) for c in chains), 0
 
         def unfinished():
             return ([t.stage for t, _ in pending.values()]
@@ -134,11 +133,14 @@ class ClusterRunner:
                     except distributed.KilledWorker as e:
                         raise StageError(task.stage, f"every worker that ran it died ({e})",
                                          task.command)
+                    except Exception as e:  # noqa: BLE001 - whatever the task raised there
+                        raise StageError(task.stage, f"it raised on its worker: {e!r}",
+                                         task.command)
                     self._land(task, result, future.key)
-                    outcome["done"] += 1
+                    landed += 1
                     say(f"{task.stage}: done on {task.worker} in {task.seconds:.1f} s"
                         + (f" (attempt {task.attempts})" if task.attempts > 1 else "")
-                        + f"; {outcome['done']}/{total} of this stage's tasks")
+                        + f"; {landed}/{total} of this stage's tasks")
                     if rest:
                         self._submit(rest.pop(0), rest, pending)
         finally:

@@ -20,7 +20,7 @@ from .runner import Server, StageError, die_with_parent, find_program
 
 # Stands for the worker's own server in a command's --connect: replaced, on the worker, by
 # the endpoint of the svc-server the task starts there.
-WORKER_SERVER = "{worker's svc-server}"
+WORKER_SERVER = "WORKER_SVC_SERVER"
 
 
 def retarget(argv, out, root):

@@ -280,8 +280,9 @@ ROBUST_EXPLAINED = (
     "much another set of training seeds could move the figure on these maps; and the worst "
     "and best training run's mean. An agent with one run (a baseline, or `--seeds 1`) has "
     "nothing to resample: its figures stand without an interval, and the table of every "
-    "metric below gives the spread over maps. `P(m > greedy)` is the probability of "
-    "improvement: the chance that a run of the learner scores higher than greedy on a map "
+    f"metric below gives the spread over maps. `P(m > {REFERENCE_AGENT})` is the probability "
+    f"of improvement: the chance that a run of the learner scores higher than "
+    f"{REFERENCE_AGENT} on a map "
     "drawn from the held-out ones (ties count one half; 0.5 is a draw), with its interval.")
 
 

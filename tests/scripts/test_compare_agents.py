@@ -161,10 +161,10 @@ class ScriptOnStandIns(unittest.TestCase):
             md = f.read()
         self.assertIn("seeds 1000001..1000004", md)  # held out: disjoint from training 1..16
 
-    def test_several_training_seeds(self):
+    def test_several_training_seeds_and_whether_a_run_reproduced_another(self):
         out = os.path.join(self.dir.name, "results")
-        r = run_script(self.TINY + ["--out", out, "--seeds", "3", "--agents",
-                                    "random,greedy,reinforce,a2c"])
+        args = self.TINY + ["--seeds", "3", "--agents", "random,greedy,reinforce,a2c"]
+        r = run_script(args + ["--out", out, "--reference", os.path.join(self.dir.name, "no")])
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         agents = ["random", "greedy", "reinforce", "a2c"]
         check_outputs(self, out, agents, 4, films=agents, seeds=3)
@@ -186,20 +186,14 @@ class ScriptOnStandIns(unittest.TestCase):
             "]", "").replace(",", "").split())
         self.assertLess(low, high)
         self.assertTrue(low <= point <= high)
-
-    def test_the_end_says_whether_it_reproduced_the_reference(self):
-        out = os.path.join(self.dir.name, "first")
-        args = self.TINY + ["--seeds", "2", "--no-film", "--agents", "greedy,a2c"]
-        r = run_script(args + ["--out", out, "--reference", os.path.join(self.dir.name, "none")])
-        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         self.assertIn("reproduction: not checked: there is no "
-                      + os.path.join(self.dir.name, "none", "compare.csv"), r.stdout)
-        # The same command again, into the reference itself: read before it is written over.
-        r = run_script(args + ["--out", out, "--reference", out])
+                      + os.path.join(self.dir.name, "no", "compare.csv"), r.stdout)
+        # The same settings again (films are not among them), into the reference itself:
+        # it is read before it is written over.
+        r = run_script(args + ["--out", out, "--reference", out, "--no-film"])
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         self.assertIn("reproduction: compare.csv is identical to "
-                      + os.path.join(out, "compare.csv") + " (12 rows)", r.stdout)
-
+                      + os.path.join(out, "compare.csv") + " (32 rows)", r.stdout)
 
     def test_a_failing_stage_names_itself_and_its_command(self):
         r = run_script(self.TINY + ["--out", os.path.join(self.dir.name, "r")],

@@ -14,7 +14,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(os.path.dirname(os.path.dirname(HERE)), "scripts", "compare_agents")
 sys.path.insert(0, HERE)
 
-from check_outputs import check_outputs  # noqa: E402
+from check_outputs import check_outputs, table  # noqa: E402
 
 AGENTS = ["random", "greedy", "reinforce", "svc-a2c", "a2c"]
 # The full task adds the compass follower, a baseline on the learners' observation.
@@ -97,8 +97,10 @@ class EndToEnd(unittest.TestCase):
         self.assertTrue(all(float(row["collisions"]) == 0 for row in greedy))
         share = sum(float(row["steps"]) < 400 for row in greedy) / len(greedy)
         self.assertGreater(share, 0)  # a 12x12 map is cleaned in 400 steps
-        row = next(x for x in md.splitlines() if x.startswith("| greedy |"))
-        self.assertAlmostEqual(float(row.strip("|").split("|")[-1].split()[0]), share, places=3)
+        every = table(md, "agent | episodes")
+        self.assertEqual(every[0][-1], "stopped")
+        row = next(r for r in every if r[0] == "greedy")
+        self.assertAlmostEqual(float(row[-1].split()[0]), share, places=3)
 
 
 if __name__ == "__main__":
