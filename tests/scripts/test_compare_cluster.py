@@ -80,12 +80,16 @@ class Cluster:
         with open(self.file) as f:
             self.address = json.load(f)["address"]
         for name in names:
-            self._start(name, ["distributed.cli.dask_worker", self.address, "--host",
-                               "127.0.0.1", "--dashboard-address", "127.0.0.1:0", "--nthreads",
-                               "1", "--no-nanny", "--name", name, "--local-directory",
-                               os.path.join(root, name)])
+            self.add_worker(name)
         self.client = distributed.Client(self.address, timeout=60)
         self.client.wait_for_workers(len(names), timeout=120)
+
+    def add_worker(self, name):
+        """Starts a worker; it joins the cluster a few seconds later."""
+        self._start(name, ["distributed.cli.dask_worker", self.address, "--host", "127.0.0.1",
+                           "--dashboard-address", "127.0.0.1:0", "--nthreads", "1",
+                           "--no-nanny", "--name", name, "--local-directory",
+                           os.path.join(self.root, name)])
 
     def _start(self, name, module_args):
         log = open(os.path.join(self.root, f"{name}.log"), "w")
@@ -99,14 +103,16 @@ class Cluster:
         return {w["name"]: a for a, w in self.client.scheduler_info()["workers"].items()}
 
     def kill(self, name):
-        if name == "scheduler":  # our client's attempts to reconnect are no news
+        if name == "scheduler":  # our client would only wait to reconnect
             logging.getLogger("distributed").setLevel(logging.CRITICAL)
+            self.client.close(timeout=5)
         self.processes[name].send_signal(signal.SIGKILL)
         self.processes[name].wait(timeout=30)
 
     def stop(self):
         try:
-            self.client.close(timeout=10)
+            if self.client.status == "running":
+                self.client.close(timeout=10)
         except Exception:  # noqa: BLE001 - the scheduler may have been killed by the test
             pass
         for p in self.processes.values():
@@ -114,7 +120,8 @@ class Cluster:
                 os.killpg(p.pid, signal.SIGTERM)
         for p in self.processes.values():
             try:
-                p.wait(timeout=20)
+                # A worker whose scheduler is gone may wait for it rather than stop.
+                p.wait(timeout=5)
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
                 p.wait(timeout=20)
@@ -148,19 +155,28 @@ class CompareOnACluster(unittest.TestCase):
             raise AssertionError("the local run failed:\n" + r.stdout[-3000:] + r.stderr[-3000:])
         cls.local_csv = read_bytes(os.path.join(OUT, "local", "compare.csv"))
         print(f"local run: {time.monotonic() - started:.1f} s", file=sys.stderr)
+        started = time.monotonic()
         cls.cluster = Cluster(os.path.join(OUT, "cluster"), ["worker-a", "worker-b"])
+        print(f"cluster started in {time.monotonic() - started:.1f} s", file=sys.stderr)
 
     @classmethod
     def tearDownClass(cls):
+        started = time.monotonic()
         cls.cluster.stop()
+        print(f"cluster stopped in {time.monotonic() - started:.1f} s", file=sys.stderr)
+
+    def setUp(self):
+        self.started = time.monotonic()
+
+    def tearDown(self):
+        print(f"{self.id().split('.')[-1]}: {time.monotonic() - self.started:.1f} s",
+              file=sys.stderr)
 
     def test_1_the_cluster_writes_what_a_local_run_writes(self):
         out = os.path.join(OUT, "on_cluster")
-        started = time.monotonic()
         r = subprocess.run(compare_agents(out, "--cluster", self.cluster.address),
                            capture_output=True, text=True, timeout=600)
         self.assertEqual(r.returncode, 0, r.stdout[-4000:] + r.stderr[-4000:])
-        print(f"cluster run: {time.monotonic() - started:.1f} s", file=sys.stderr)
         self.assertEqual(read_bytes(os.path.join(out, "compare.csv")), self.local_csv)
         check_outputs(self, out, AGENTS, EPISODES, films=AGENTS, seeds=2)
         # Every file a local run writes, where it writes it.
@@ -204,6 +220,8 @@ class CompareOnACluster(unittest.TestCase):
         self.assertIsNotNone(victim, "a worker was caught running a training")
         address = self.cluster.workers()[victim]
         self.cluster.kill(victim)
+        # A machine that joins mid-run takes its share (and keeps the test short).
+        self.cluster.add_worker("worker-c")
         output, _ = run.communicate(timeout=600)
         self.assertEqual(run.returncode, 0, output[-4000:])
         self.assertEqual(read_bytes(os.path.join(out, "compare.csv")), self.local_csv)
