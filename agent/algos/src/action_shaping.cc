@@ -21,15 +21,22 @@ void ActionShaping::act(const Observations& observations, const FeatureSpec& fea
 }
 
 void ActionShaping::keep(bool rollout_start) {
-  if (rollout_start) {
-    blocked_.clear();
-    favoured_.clear();
-  }
+  if (rollout_start) forget();
   if (mask_walls_)
     blocked_.insert(blocked_.end(), acting_blocked_.begin(), acting_blocked_.end());
   else
     blocked_.resize(blocked_.size() + acting_blocked_.size(), 0);
   favoured_.insert(favoured_.end(), acting_favoured_.begin(), acting_favoured_.end());
+}
+
+void ActionShaping::keep(std::span<const std::uint8_t> observation, const FeatureSpec& features) {
+  blocked_.push_back(mask_walls_ ? blocked_moves(observation, features) : 0);
+  favoured_.push_back(prior_ > 0 ? compass_actions(observation, features) : 0);
+}
+
+void ActionShaping::forget() {
+  blocked_.clear();
+  favoured_.clear();
 }
 
 void ActionShaping::apply(nn::Matrix& logits, Eigen::Index column, std::size_t sample) const {

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "spec_sizes.h"
-#include "svc/agent/action_mask.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/returns.h"
 #include "svc/checkpoint/v1/checkpoint.pb.h"
@@ -36,12 +35,12 @@ Reinforce::Reinforce(AgentOptions& o)
       horizon_(o.parameters.integer("horizon", 1000)),
       batch_steps_(o.parameters.integer("batch_steps", 512)),
       normalize_(o.parameters.integer("normalize_advantage", 1) != 0),
-      mask_walls_(o.parameters.integer("mask_walls", 1) != 0),
       policy_optimizer_({.learning_rate = o.parameters.number("policy_lr", 1e-4)}),
       value_optimizer_({.learning_rate = o.parameters.number("value_lr", 1e-3)}),
       rng_(o.seed),
       features_(sparse_features(o)),
       observation_size_(static_cast<std::size_t>(observation_inputs(o.spec))),
+      shaping_(o.parameters.integer("mask_walls", 1) != 0, 0.0),
       pending_(static_cast<std::size_t>(o.num_copies)) {
   if (horizon_ < 1 || batch_steps_ < 1)
     throw std::invalid_argument("reinforce: horizon and batch_steps must be at least 1");
@@ -54,13 +53,11 @@ Reinforce::Reinforce(AgentOptions& o)
 void Reinforce::act(const Observations& observations, std::span<std::uint8_t> actions) {
   to_sparse_features(observations, features_, acting_);
   nn::Matrix logits = policy_.forward(acting_, nn::Mode::kInference);
-  if (mask_walls_)
-    for (int i = 0; i < observations.count; ++i)
-      mask_moves(logits, i, blocked_moves(observations[i], features_));
+  shaping_.act(observations, features_, logits);
   const nn::Matrix p = nn::softmax_columns(logits);
   for (int i = 0; i < observations.count; ++i) {
     actions[i] = choose_action(p, i, rng_, deterministic_);
-    if (p.rows() < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
+    if (p.rows() < 5 && shaping_.walled(i)) actions[i] = kStopAction;
   }
 }
 
@@ -136,7 +133,7 @@ void Reinforce::update() {
   const int n = batch_steps_;
   nn::SparseBatch states(features_.inputs());
   std::vector<std::uint8_t> actions(static_cast<std::size_t>(n));
-  std::vector<std::uint8_t> blocked(static_cast<std::size_t>(n), 0);
+  shaping_.forget();
   nn::Matrix g(1, n);
   for (int k = 0; k < n; ++k) {
     // Take a random sample out of the pool; the last one fills its place.
@@ -145,7 +142,7 @@ void Reinforce::update() {
     std::uint8_t* obs = pool_.observations.data() + r * observation_size_;
     const std::span<const std::uint8_t> observation(obs, observation_size_);
     append_sparse_features(observation, features_, states);
-    if (mask_walls_) blocked[static_cast<std::size_t>(k)] = blocked_moves(observation, features_);
+    shaping_.keep(observation, features_);
     actions[static_cast<std::size_t>(k)] = pool_.actions[r];
     g(0, k) = pool_.returns[r];
     std::copy_n(pool_.observations.data() + last * observation_size_, observation_size_, obs);
@@ -178,7 +175,7 @@ void Reinforce::update() {
 
   policy_.zero_grad();
   nn::Matrix logits = policy_.forward(states, nn::Mode::kTrain);
-  for (int k = 0; k < n; ++k) mask_moves(logits, k, blocked[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < n; ++k) shaping_.apply(logits, k, static_cast<std::size_t>(k));
   const auto pg = nn::policy_gradient(logits, actions, delta, ent_coef_);
   policy_.backward(pg.grad, false);
   nn::clip_grad_norm(policy_.parameters(), max_grad_norm_);

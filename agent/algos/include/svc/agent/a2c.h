@@ -4,6 +4,7 @@
 // the rollout, and also where an episode was truncated: a time limit is not a terminal
 // state), an entropy bonus, a value loss, RMSprop and global gradient-norm clipping.
 // gae_lambda below 1 replaces the n-step returns by generalised advantage estimation.
+// Acting, inputs, rollout and checkpoint: OnPolicyActorCritic.
 //
 // Speed: the input is the one-hot cell kinds as a sparse batch (features.h), so the first
 // layer adds ~120 weight columns per sample instead of multiplying 605; the update runs in
@@ -20,56 +21,19 @@
 // walls from their penalty alone), compass_prior 0 (> 0, with the memory observation's
 // compass: this is added to the logits of what following the compass would do, in acting
 // and in the update alike - residual policy learning over the compass agent, which the
-// policy starts close to and learns to depart from; action_mask.h).
+// policy starts close to and learns to depart from; action_mask.h), lr_decay 0.
 #pragma once
 
-#include <vector>
-
-#include "svc/agent/action_shaping.h"
-#include "svc/agent/agent.h"
-#include "svc/agent/bumper_input.h"
-#include "svc/agent/features.h"
-#include "svc/agent/on_policy_rollout.h"
-#include "svc/agent/registry.h"
-#include "svc/nn/rmsprop.h"
-#include "svc/nn/rng.h"
-#include "svc/nn/sequential.h"
-#include "svc/nn/sparse.h"
+#include "svc/agent/on_policy_actor_critic.h"
 
 namespace svc::agent {
 
-class A2c : public Agent {
+class A2c : public OnPolicyActorCritic {
  public:
   explicit A2c(AgentOptions& options);
-  std::string_view algorithm() const override { return "a2c"; }
-  void act(const Observations& observations, std::span<std::uint8_t> actions) override;
-  void observe(const Transition& transition) override;
-  void learn() override;
-  bool learns() const override { return true; }
-  void set_training(bool training) override { training_ = training; }
-  void set_deterministic(bool deterministic) override { deterministic_ = deterministic; }
-  void set_training_progress(double fraction) override;
-  std::uint64_t updates() const override { return updates_; }
-  void save(nn::CheckpointWriter& writer) override;
-  void load(const nn::CheckpointReader& reader) override;
 
  private:
-  void update();
-
-  int n_steps_, policy_actions_ = 4;
-  double gamma_, gae_lambda_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
-  double lr_, compass_prior_;
-  bool lr_decay_;
-  nn::Sequential actor_, critic_;
-  nn::RmsProp optimizer_;
-  nn::Rng rng_;
-  FeatureSpec features_;
-  bool training_ = true, deterministic_ = false;
-  std::uint64_t updates_ = 0;
-  nn::SparseBatch acting_;  // act()'s input, reused from step to step
-  BumperInput bumper_;
-  OnPolicyRollout rollout_;
-  ActionShaping shaping_;  // mask_walls and compass_prior, per copy and per sample
+  void update() override;
 };
 
 }  // namespace svc::agent

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "svc/agent/agent.h"
@@ -21,12 +22,17 @@ class ActionShaping {
   // act(): the blocked moves of every copy (kept even without the mask, for walled()) and,
   // with a prior, the favoured actions; shapes column i of `logits` for copy i.
   void act(const Observations& observations, const FeatureSpec& features, nn::Matrix& logits);
+  double prior() const { return prior_; }
   // Copy i's four neighbours are all walls (walled_in()), as act() saw them.
   bool walled(int copy) const { return acting_blocked_[static_cast<std::size_t>(copy)] == 0xF; }
 
   // observe(): act()'s copies become the rollout's next samples; `rollout_start` first forgets
   // the previous rollout's.
   void keep(bool rollout_start);
+  // For a learner whose update draws its samples from a pool instead (reinforce): the shaping
+  // of `observation` becomes the next sample, after forget() started a new batch.
+  void keep(std::span<const std::uint8_t> observation, const FeatureSpec& features);
+  void forget();
   // The update: shapes column `column` of `logits` as act() shaped sample `sample`.
   void apply(nn::Matrix& logits, Eigen::Index column, std::size_t sample) const;
 

@@ -11,10 +11,10 @@
 // so the first step of a rollout is chosen by the weights before the previous rollout's
 // update, and only act() knows which weights those were (agent.h).
 //
-// Inputs and actions are a2c's (a2c.h): the one-hot window or the memory observation as a
-// sparse batch (features.h; separate actor and critic of make_learner_net), the bumper
-// input, the four moves unless with_stop=1, and STOP forced when walled in (learned from
-// with no advantage and no reward).
+// Inputs, actions, rollout and checkpoint are a2c's (OnPolicyActorCritic): the one-hot window
+// or the memory observation as a sparse batch (features.h; separate actor and critic of
+// make_learner_net), the bumper input, the four moves unless with_stop=1, and STOP forced
+// when walled in (learned from with no advantage and no reward).
 //
 // Parameters (CleanRL's PPO defaults unless noted):
 //   n_steps 128        steps per copy in a rollout (with --envs 16: 2048 samples, SB3's)
@@ -39,60 +39,31 @@
 
 #include <vector>
 
-#include "svc/agent/action_shaping.h"
-#include "svc/agent/agent.h"
-#include "svc/agent/bumper_input.h"
-#include "svc/agent/features.h"
-#include "svc/agent/on_policy_rollout.h"
-#include "svc/agent/registry.h"
-#include "svc/nn/adam.h"
-#include "svc/nn/rng.h"
-#include "svc/nn/sequential.h"
-#include "svc/nn/sparse.h"
+#include "svc/agent/on_policy_actor_critic.h"
 
 namespace svc::agent {
 
-class Ppo : public Agent {
+class Ppo : public OnPolicyActorCritic {
  public:
   explicit Ppo(AgentOptions& options);
-  std::string_view algorithm() const override { return "ppo"; }
-  void act(const Observations& observations, std::span<std::uint8_t> actions) override;
-  void observe(const Transition& transition) override;
-  void learn() override;
-  bool learns() const override { return true; }
-  void set_training(bool training) override { training_ = training; }
-  void set_deterministic(bool deterministic) override { deterministic_ = deterministic; }
-  void set_training_progress(double fraction) override;
-  std::uint64_t updates() const override { return updates_; }
-  void save(nn::CheckpointWriter& writer) override;
-  void load(const nn::CheckpointReader& reader) override;
 
  private:
-  void update();
+  void update() override;
+  nn::Matrix probabilities(const nn::Matrix& logits) override;
+  void chose(std::span<const std::uint8_t> actions) override;
+  void kept(bool rollout_start) override;
   // One Adam step on the rollout's samples `columns`; returns the minibatch's approximate KL.
   double train_minibatch(std::span<const int> columns, std::span<const nn::Scalar> advantages,
                          std::span<const nn::Scalar> returns, std::span<const nn::Scalar> values);
 
-  int n_steps_, epochs_, minibatches_, policy_actions_ = 4;
-  double gamma_, gae_lambda_, clip_, vf_clip_, vf_coef_, ent_coef_, max_grad_norm_;
-  double reward_scale_, target_kl_, lr_;
-  bool lr_decay_, normalize_advantage_;
-  nn::Sequential actor_, critic_;
-  nn::Adam optimizer_;
-  nn::Rng rng_;
-  FeatureSpec features_;
-  bool training_ = true, deterministic_ = false;
-  std::uint64_t updates_ = 0;
-
-  // What act() decided, which observe() moves into the rollout: the input of every copy and
-  // the log-probability of its action under the weights that chose it.
-  nn::SparseBatch acting_;
-  std::vector<nn::Scalar> acting_log_probs_;
-  BumperInput bumper_;
-  OnPolicyRollout rollout_;
-  std::vector<nn::Scalar> log_probs_;  // the behaviour policy's, per sample of the rollout
-  ActionShaping shaping_;              // mask_walls, per copy and per sample
-  std::vector<int> order_;             // the rollout's samples, shuffled for each epoch
+  int epochs_, minibatches_;
+  double clip_, vf_clip_, target_kl_;
+  bool normalize_advantage_;
+  // The log-probabilities of act()'s last policy, and of the actions it chose under the
+  // weights that chose them (the ratio's denominator), per copy and per rollout sample.
+  nn::Matrix acting_log_p_;
+  std::vector<nn::Scalar> acting_log_probs_, log_probs_;
+  std::vector<int> order_;  // the rollout's samples, shuffled for each epoch
 };
 
 }  // namespace svc::agent

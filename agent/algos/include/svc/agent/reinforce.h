@@ -24,8 +24,10 @@
 
 #include <vector>
 
+#include "svc/agent/action_shaping.h"
 #include "svc/agent/agent.h"
 #include "svc/agent/features.h"
+#include "svc/agent/learner.h"
 #include "svc/agent/registry.h"
 #include "svc/nn/adam.h"
 #include "svc/nn/rng.h"
@@ -34,17 +36,13 @@
 
 namespace svc::agent {
 
-class Reinforce : public Agent {
+class Reinforce : public Learner {
  public:
   explicit Reinforce(AgentOptions& options);
   std::string_view algorithm() const override { return "reinforce"; }
   void act(const Observations& observations, std::span<std::uint8_t> actions) override;
   void observe(const Transition& transition) override;
   void learn() override;
-  bool learns() const override { return true; }
-  void set_training(bool training) override { training_ = training; }
-  void set_deterministic(bool deterministic) override { deterministic_ = deterministic; }
-  std::uint64_t updates() const override { return updates_; }
   void save(nn::CheckpointWriter& writer) override;
   void load(const nn::CheckpointReader& reader) override;
 
@@ -69,15 +67,14 @@ class Reinforce : public Agent {
 
   double gamma_, ent_coef_, reward_scale_, max_grad_norm_;
   int horizon_, batch_steps_;
-  bool normalize_, mask_walls_;
+  bool normalize_;
   nn::Sequential policy_, value_;
   nn::Adam policy_optimizer_, value_optimizer_;
   nn::Rng rng_;
   FeatureSpec features_;
   std::size_t observation_size_;
-  bool training_ = true, deterministic_ = false;
-  std::uint64_t updates_ = 0;
   nn::SparseBatch acting_, one_;
+  ActionShaping shaping_;  // mask_walls, when acting and per sample of a mini-batch
 
   std::vector<Pending> pending_;
   // Samples with final returns, waiting for a mini-batch: observations, actions, returns.

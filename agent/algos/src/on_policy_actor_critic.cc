@@ -1,0 +1,115 @@
+#include "svc/agent/on_policy_actor_critic.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "actor_critic_state.h"
+#include "spec_sizes.h"
+#include "svc/agent/categorical.h"
+#include "svc/nn/gradient.h"
+#include "svc/nn/softmax.h"
+
+namespace svc::agent {
+namespace {
+
+FeatureSpec sparse_features(std::string_view algorithm, AgentOptions& o) {
+  FeatureSpec f = feature_spec(o.spec, o.parameters, 1);
+  if (f.encoding == Encoding::kGray)
+    throw std::invalid_argument(std::string(algorithm) +
+                                ": takes the one-hot or memory input only (onehot=1)");
+  return f;
+}
+
+}  // namespace
+
+OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOptions& o,
+                                         const OnPolicyDefaults& d,
+                                         std::unique_ptr<nn::Optimizer> optimizer, double prior)
+    : n_steps_(o.parameters.integer("n_steps", d.n_steps)),
+      gamma_(o.parameters.number("gamma", d.gamma)),
+      gae_lambda_(o.parameters.number("gae_lambda", d.gae_lambda)),
+      vf_coef_(o.parameters.number("vf_coef", d.vf_coef)),
+      ent_coef_(o.parameters.number("ent_coef", d.ent_coef)),
+      max_grad_norm_(o.parameters.number("max_grad_norm", d.max_grad_norm)),
+      reward_scale_(o.parameters.number("reward_scale", 0.1)),
+      rng_(o.seed),
+      features_(sparse_features(algorithm, o)),
+      shaping_(o.parameters.integer("mask_walls", 1) != 0, prior),
+      algorithm_(algorithm),
+      lr_(o.parameters.number("lr", d.lr)),
+      lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
+      optimizer_(std::move(optimizer)) {
+  const std::string name(algorithm);
+  if (n_steps_ < 1) throw std::invalid_argument(name + ": n_steps must be at least 1");
+  if (gae_lambda_ < 0 || gae_lambda_ > 1)
+    throw std::invalid_argument(name + ": gae_lambda must be between 0 and 1");
+  optimizer_->set_learning_rate(lr_);
+  nn::Rng init(o.seed ^ d.init_salt);
+  // A small policy head starts the policy near uniform, as SB3's and CleanRL's orthogonal
+  // init with gain 0.01 does; the value head starts at the usual scale.
+  policy_actions_ = policy_actions(o.spec, o.parameters);
+  actor_ = make_learner_net(features_, o.parameters, init, policy_actions_, 0.01);
+  critic_ = make_learner_net(features_, o.parameters, init, 1, 1.0);
+}
+
+void OnPolicyActorCritic::set_training_progress(double fraction) {
+  if (lr_decay_) optimizer_->set_learning_rate(lr_ * std::clamp(1.0 - fraction, 0.0, 1.0));
+}
+
+nn::Matrix OnPolicyActorCritic::probabilities(const nn::Matrix& logits) {
+  return nn::softmax_columns(logits);
+}
+
+void OnPolicyActorCritic::act(const Observations& observations, std::span<std::uint8_t> actions) {
+  to_sparse_features(observations, features_, acting_, bumper_.sense(observations, features_));
+  nn::Matrix logits = actor_.forward(acting_, nn::Mode::kInference);
+  shaping_.act(observations, features_, logits);
+  const nn::Matrix p = probabilities(logits);
+  for (int i = 0; i < observations.count; ++i) {
+    actions[i] = choose_action(p, i, rng_, deterministic_);
+    if (p.rows() < 5 && shaping_.walled(i)) actions[i] = kStopAction;
+    bumper_.chose(i, actions[i]);
+  }
+  chose(actions.first(static_cast<std::size_t>(observations.count)));
+}
+
+void OnPolicyActorCritic::observe(const Transition& t) {
+  bumper_.episodes_ended(t);
+  if (!training_) return;
+  learn();  // a driver that never calls learn() still trains
+  const bool start = rollout_.steps() == 0;
+  shaping_.keep(start);
+  kept(start);
+  // acting_ holds act()'s inputs for t.observations: the trainer observes a step before it
+  // acts on the next one.
+  rollout_.add(acting_, t, features_, policy_actions_, reward_scale_,
+               rollout_.steps() + 1 == n_steps_);
+}
+
+void OnPolicyActorCritic::learn() {
+  if (!training_ || rollout_.steps() < n_steps_) return;
+  update();
+  rollout_.clear();
+}
+
+std::vector<nn::Parameter> OnPolicyActorCritic::parameters() {
+  return actor_critic_parameters(actor_, critic_);
+}
+
+void OnPolicyActorCritic::clip_and_step() {
+  const auto params = parameters();
+  nn::clip_grad_norm(params, max_grad_norm_);
+  optimizer_->step(params);
+  ++updates_;
+}
+
+void OnPolicyActorCritic::save(nn::CheckpointWriter& w) {
+  save_actor_critic(w, actor_, critic_, *optimizer_, rng_, updates_);
+}
+
+void OnPolicyActorCritic::load(const nn::CheckpointReader& r) {
+  load_actor_critic(r, actor_, critic_, *optimizer_, rng_, updates_);
+}
+
+}  // namespace svc::agent
