@@ -1,10 +1,11 @@
 // Writes svc/v1/vocabulary.h: the environment's names from svc.proto's descriptors, as
 // X-macros that need no protobuf, so the simulator (a pure library), the server, the client
-// and the agents share one list of metrics, cell kinds and memory-observation planes, and a new
-// metric or colour is a change to svc.proto alone (plus, for a metric, the simulator's computation
-// of it).
+// and the agents share one list of metrics, cell kinds, memory-observation planes and
+// configuration fields, and a new metric, colour or setting is a change to svc.proto alone
+// (plus, for a metric or setting, the simulator's use of it).
 //   vocabulary_gen OUTPUT
 #include <cctype>
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -40,6 +41,24 @@ std::string constant_name(const std::string& value, const std::string& prefix) {
     upper = false;
   }
   return out;
+}
+
+// GENERATOR_UNSPECIFIED ... -> "GENERATOR_": the upper snake case of the enum's name.
+std::string value_prefix(const google::protobuf::EnumDescriptor& e) {
+  std::string out;
+  for (char c : e.name()) {
+    if (std::isupper(static_cast<unsigned char>(c)) && !out.empty()) out += '_';
+    out += char(std::toupper(static_cast<unsigned char>(c)));
+  }
+  return out + "_";
+}
+
+std::string number_text(double v) {
+  char buf[40];
+  std::string s(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);  // the shortest exact form
+  // A C++ double literal either way (100 -> 100.0), so a real field's default is a double.
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
 }
 
 }  // namespace
@@ -105,6 +124,70 @@ int main(int argc, char** argv) {
     out += " \\\n  X(" + constant_name(value.name(), "MEMORY_KIND_") + ", \"" +
            value.name().substr(12) + "\", " + std::to_string(value.number()) + ")";
   }
+
+  // The configuration: every field of EnvConfig by kind, with its default and range.
+  std::string integers, reals, enums, bytes, values;
+  const auto* config = svc::v1::EnvConfig::descriptor();
+  for (int i = 0; i < config->field_count(); ++i) {
+    const FieldDescriptor& field = *config->field(i);
+    const auto& o = field.options();
+    const double d = o.GetExtension(svc::v1::default_value);
+    switch (field.cpp_type()) {
+      case FieldDescriptor::CPPTYPE_UINT32:
+        if (!o.HasExtension(svc::v1::default_value) || !o.HasExtension(svc::v1::min_value) ||
+            !o.HasExtension(svc::v1::max_value)) {
+          std::cerr << "vocabulary_gen: EnvConfig." << field.name()
+                    << " needs the options default_value, min_value and max_value\n";
+          return 1;
+        }
+        integers += " \\\n  X(" + field.name() + ", " + std::to_string(std::int64_t(d)) + ", " +
+                    std::to_string(std::int64_t(o.GetExtension(svc::v1::min_value))) + ", " +
+                    std::to_string(std::int64_t(o.GetExtension(svc::v1::max_value))) + ")";
+        break;
+      case FieldDescriptor::CPPTYPE_DOUBLE:
+        if (!o.HasExtension(svc::v1::default_value)) {
+          std::cerr << "vocabulary_gen: EnvConfig." << field.name() << " needs default_value\n";
+          return 1;
+        }
+        reals += " \\\n  X(" + field.name() + ", " + number_text(d) + ")";
+        break;
+      case FieldDescriptor::CPPTYPE_ENUM: {
+        const auto& e = *field.enum_type();
+        if (!e.FindValueByNumber(int(d)) || int(d) == 0) {
+          std::cerr << "vocabulary_gen: EnvConfig." << field.name()
+                    << " needs a default_value that is one of its values but 0\n";
+          return 1;
+        }
+        enums += " \\\n  X(" + field.name() + ", " + e.name() + ", " +
+                 constant_name(e.FindValueByNumber(int(d))->name(), value_prefix(e)) + ")";
+        // The enum's values but the zero (UNSPECIFIED: the default).
+        values += "\n\n// SVC_V1_VALUES_" + e.name() + "(X): X(constant, name, number) for each value of\n" +
+                  "// svc.v1." + e.name() + " but " + e.value(0)->name() + ", in number order.\n" +
+                  "#define SVC_V1_VALUES_" + e.name() + "(X)";
+        for (int k = 1; k < e.value_count(); ++k) {
+          const std::string prefix = value_prefix(e);
+          std::string name = e.value(k)->name().substr(prefix.size());
+          for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+          values += " \\\n  X(" + constant_name(e.value(k)->name(), prefix) + ", \"" + name +
+                    "\", " + std::to_string(e.value(k)->number()) + ")";
+        }
+        break;
+      }
+      case FieldDescriptor::CPPTYPE_STRING:
+        bytes += " \\\n  X(" + field.name() + ")";
+        break;
+      default:
+        std::cerr << "vocabulary_gen: EnvConfig." << field.name() << " has a type not handled\n";
+        return 1;
+    }
+  }
+  out +=
+      "\n\n// The fields of svc.v1.EnvConfig, in svc.proto's order, by kind. Integers (uint32 on "
+      "the\n// wire): X(field, default, min, max); reals: X(field, default); enums: X(field, Enum,\n"
+      "// default constant), the values in SVC_V1_VALUES_<Enum>; bytes: X(field).\n"
+      "#define SVC_V1_CONFIG_INTEGERS(X)" +
+      integers + "\n#define SVC_V1_CONFIG_REALS(X)" + reals + "\n#define SVC_V1_CONFIG_ENUMS(X)" +
+      enums + "\n#define SVC_V1_CONFIG_BYTES(X)" + bytes + values;
   out += "\n";
   std::ofstream file(argv[1], std::ios::trunc);
   file << out;

@@ -1,12 +1,11 @@
 #include "svc/daemon/env_config.h"
 
-#include <cctype>
-#include <charconv>
+#include <algorithm>
 #include <climits>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <string>
-#include <vector>
+#include <string_view>
 
 #include "svc/daemon/request_error.h"
 #include "svc/sim/action.h"
@@ -15,117 +14,47 @@
 namespace svc::daemon {
 namespace {
 
-using google::protobuf::EnumDescriptor;
-using google::protobuf::FieldDescriptor;
-
-// The one EnvConfig field that is not the simulator's text setting of the same name: the map
-// travels as bytes, and the server reads no paths.
-constexpr std::string_view kMapData = "map_data";
-
-RequestError bad_config(const FieldDescriptor& field, const std::string& message) {
-  return RequestError(v1::Error::INVALID_ARGUMENT, "config." + field.name(), message);
+RequestError bad_config(std::string_view field, const std::string& message) {
+  return RequestError(v1::Error::INVALID_ARGUMENT, "config." + std::string(field), message);
 }
 
-// GENERATOR_, OBSERVATION_MODE_, COLLISION_: what the values of an enum share.
-std::string enum_prefix(const EnumDescriptor& e) {
-  std::string prefix = e.value(0)->name();
-  for (int i = 1; i < e.value_count(); ++i) {
-    const std::string& name = e.value(i)->name();
-    std::size_t n = 0;
-    while (n < prefix.size() && n < name.size() && prefix[n] == name[n]) ++n;
-    prefix.resize(n);
+// An enum field's number as the simulator's value (the same numbers), or INVALID_ARGUMENT
+// listing the values there are.
+template <class E>
+E sim_value(std::string_view field, int number) {
+  std::string choices;
+  for (const auto& v : sim::enum_values<E>()) {
+    if (static_cast<int>(v.value) == number) return v.value;
+    choices += (choices.empty() ? "" : ", ") + std::string(v.name);
   }
-  return prefix.substr(0, prefix.rfind('_') + 1);
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// A set field's value as the simulator's text setting: a number, or an enum value's name
-// without its prefix in lower case (GENERATOR_ROOMS -> "rooms"). Empty: keep the default.
-std::string sim_text(const v1::EnvConfig& in, const FieldDescriptor& field) {
-  const auto* r = in.GetReflection();
-  switch (field.cpp_type()) {
-    case FieldDescriptor::CPPTYPE_UINT32: {
-      // uint32 on the wire, int in the simulator: a value past INT_MAX must stay out of
-      // range rather than wrap into it.
-      const std::uint32_t v = r->GetUInt32(in, &field);
-      return std::to_string(v > INT_MAX ? INT_MAX : v);
-    }
-    case FieldDescriptor::CPPTYPE_DOUBLE: {
-      const double v = r->GetDouble(in, &field);
-      if (!std::isfinite(v)) throw bad_config(field, field.name() + " must be a finite number");
-      char buf[32];
-      const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-      return std::string(buf, end);
-    }
-    case FieldDescriptor::CPPTYPE_ENUM: {
-      const EnumDescriptor& e = *field.enum_type();
-      const int number = r->GetEnumValue(in, &field);
-      if (number == 0) return "";  // *_UNSPECIFIED: the default
-      const auto* value = e.FindValueByNumber(number);
-      const std::string prefix = enum_prefix(e);
-      if (!value) {
-        std::string choices;
-        for (int i = 1; i < e.value_count(); ++i)
-          choices += (i > 1 ? ", " : "") + e.value(i)->name();
-        throw bad_config(
-            field, "unknown " + field.name() + " " + std::to_string(number) + "; use " + choices);
-      }
-      return lower(value->name().substr(prefix.size()));
-    }
-    default:
-      throw bad_config(field, "cannot be set by this server");
-  }
-}
-
-// The simulator's text setting back into the proto field of the same name.
-void set_from_text(const FieldDescriptor& field, const std::string& text, v1::EnvConfig* out) {
-  const auto* r = out->GetReflection();
-  switch (field.cpp_type()) {
-    case FieldDescriptor::CPPTYPE_UINT32:
-      r->SetUInt32(out, &field, static_cast<std::uint32_t>(std::stoul(text)));
-      break;
-    case FieldDescriptor::CPPTYPE_DOUBLE:
-      r->SetDouble(out, &field, std::strtod(text.c_str(), nullptr));
-      break;
-    case FieldDescriptor::CPPTYPE_ENUM: {
-      const EnumDescriptor& e = *field.enum_type();
-      const auto* value = e.FindValueByName(enum_prefix(e) + upper(text));
-      if (value) r->SetEnumValue(out, &field, value->number());
-      break;
-    }
-    default:
-      break;
-  }
+  throw bad_config(field, "unknown " + std::string(field) + " " + std::to_string(number) +
+                              "; use one of " + choices);
 }
 
 }  // namespace
 
-// Every EnvConfig field but map_data is the simulator's setting of the same name (svc.proto
-// and sim::Config agree on the names, tested in tests/server/daemon): the mapping is derived
-// from the descriptor, so a new field needs no change here.
+// Field by field, as svc.proto's EnvConfig and sim::Config are generated from one list
+// (svc/v1/vocabulary.h): no text between them, and a new field needs no change here.
 sim::Config to_sim_config(const v1::EnvConfig& in) {
   sim::Config c;
-  std::vector<const FieldDescriptor*> fields;
-  in.GetReflection()->ListFields(in, &fields);
-  for (const FieldDescriptor* field : fields) {
-    if (field->name() == kMapData) continue;
-    const std::string text = sim_text(in, *field);
-    if (text.empty()) continue;
-    try {
-      c.set(field->name(), text);
-    } catch (const sim::ConfigError& e) {
-      throw bad_config(*field, e.what());
-    }
+  // uint32 on the wire, int in the simulator: a value past INT_MAX must stay out of range
+  // rather than wrap into it (validate() then names it).
+#define SVC_INTEGER(name, default_value, low, high) \
+  if (in.has_##name()) c.name = static_cast<int>(std::min<std::uint32_t>(in.name(), INT_MAX));
+#define SVC_REAL(name, default_value)                                                         \
+  if (in.has_##name()) {                                                                      \
+    if (!std::isfinite(in.name())) throw bad_config(#name, #name " must be a finite number"); \
+    c.name = in.name();                                                                       \
   }
+  // *_UNSPECIFIED (0) is the default.
+#define SVC_ENUM(name, type, default_constant) \
+  if (in.has_##name() && in.name() != 0) c.name = sim_value<sim::type>(#name, in.name());
+  SVC_V1_CONFIG_INTEGERS(SVC_INTEGER)
+  SVC_V1_CONFIG_REALS(SVC_REAL)
+  SVC_V1_CONFIG_ENUMS(SVC_ENUM)
+#undef SVC_INTEGER
+#undef SVC_REAL
+#undef SVC_ENUM
   if (in.has_map_data()) {
     c.map_data = in.map_data();
     // A map sent without a generator can only mean "use this map".
@@ -141,11 +70,16 @@ sim::Config to_sim_config(const v1::EnvConfig& in) {
 
 void to_proto_config(const sim::Config& c, int height, int width, v1::EnvConfig* out) {
   out->Clear();
-  const auto* descriptor = v1::EnvConfig::descriptor();
-  for (int i = 0; i < descriptor->field_count(); ++i) {
-    const FieldDescriptor& field = *descriptor->field(i);
-    if (field.name() != kMapData) set_from_text(field, c.get(field.name()), out);
-  }
+#define SVC_INTEGER(name, default_value, low, high) \
+  out->set_##name(static_cast<std::uint32_t>(c.name));
+#define SVC_REAL(name, default_value) out->set_##name(c.name);
+#define SVC_ENUM(name, type, default_constant) out->set_##name(static_cast<v1::type>(c.name));
+  SVC_V1_CONFIG_INTEGERS(SVC_INTEGER)
+  SVC_V1_CONFIG_REALS(SVC_REAL)
+  SVC_V1_CONFIG_ENUMS(SVC_ENUM)
+#undef SVC_INTEGER
+#undef SVC_REAL
+#undef SVC_ENUM
   out->set_height(static_cast<std::uint32_t>(height));
   out->set_width(static_cast<std::uint32_t>(width));
 }

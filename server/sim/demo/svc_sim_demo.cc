@@ -30,9 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "PNG to write");
   CLI11_PARSE(app, argc, argv);
   try {
-    config.generator = svc::sim::parse_generator(generator);
-    config.collision = svc::sim::parse_collision(collision);
-    config.observation = svc::sim::parse_observation(observation);
+    config.set("generator", generator);
+    config.set("collision", collision);
+    config.set("observation", observation);
     config.max_steps = steps;
     svc::sim::Env env(config, seed);
     env.reset();

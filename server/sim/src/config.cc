@@ -57,104 +57,45 @@ std::string format_double(double v) {
   return std::string(buf, p);
 }
 
-// One row per settable field: how to set it from text and read it back as text.
-struct Field {
-  Config::FieldInfo info;
-  std::function<void(Config&, std::string_view)> set;
-  std::function<std::string(const Config&)> get;
-};
-
-template <auto Member>
-Field int_field(std::string_view name, std::string_view help) {
-  return {{name, help},
-          [name](Config& c, std::string_view v) { c.*Member = parse_int(name, v); },
-          [](const Config& c) { return std::to_string(c.*Member); }};
+template <class E>
+std::string_view name_of(E value) {
+  for (const auto& v : enum_values<E>())
+    if (v.value == value) return v.name;
+  return "?";
 }
 
-template <auto Member>
-Field double_field(std::string_view name, std::string_view help) {
-  return {{name, help},
-          [name](Config& c, std::string_view v) { c.*Member = parse_double(name, v); },
-          [](const Config& c) { return format_double(c.*Member); }};
-}
-
-const std::vector<Field>& field_table() {
-  static const std::vector<Field> table = {
-      int_field<&Config::height>("height", "cells, 8..1024 (a file map's size wins)"),
-      int_field<&Config::width>("width", "cells, 8..1024 (a file map's size wins)"),
-      {{"generator", "paper, rooms or file"},
-       [](Config& c, std::string_view v) { c.generator = parse_generator(v); },
-       [](const Config& c) { return std::string(to_string(c.generator)); }},
-      {{"map_path", "file generator: PNG or text map path"},
-       [](Config& c, std::string_view v) { c.map_path = std::string(v); },
-       [](const Config& c) { return c.map_path; }},
-      double_field<&Config::paper_wall_below>("paper_wall_below", "paper: z below is WALL"),
-      double_field<&Config::paper_clean_above>("paper_clean_above", "paper: z above is CLEAN"),
-      double_field<&Config::paper_heavy_above>("paper_heavy_above", "paper: z above is HEAVY"),
-      int_field<&Config::view_radius>("view_radius", "sensor cells each way, 1..32"),
-      int_field<&Config::frames>("frames", "stacked frames, 1..16"),
-      {{"observation", "gray, rgb, cells or memory"},
-       [](Config& c, std::string_view v) { c.observation = parse_observation(v); },
-       [](const Config& c) { return std::string(to_string(c.observation)); }},
-      int_field<&Config::memory_levels>("memory_levels", "memory observation: scales, 1..5"),
-      int_field<&Config::memory_compass>("memory_compass",
-                                         "memory observation: 1 adds the compass planes"),
-      int_field<&Config::max_steps>("max_steps", "steps before truncation, >= 1"),
-      {{"collision", "terminate or bump"},
-       [](Config& c, std::string_view v) { c.collision = parse_collision(v); },
-       [](const Config& c) { return std::string(to_string(c.collision)); }},
-      double_field<&Config::reward_dirt>("reward_dirt", "entering DIRT"),
-      double_field<&Config::reward_clean>("reward_clean", "entering CLEAN"),
-      double_field<&Config::reward_visited>("reward_visited", "entering VISITED"),
-      double_field<&Config::reward_revisit>("reward_revisit", "extra per earlier visit"),
-      double_field<&Config::reward_visited_min>("reward_visited_min", "VISITED penalty floor"),
-      double_field<&Config::reward_heavy_dirt>("reward_heavy_dirt", "entering HEAVY_DIRT"),
-      double_field<&Config::wall_penalty_per_dirt>("wall_penalty_per_dirt",
-                                                   "x dirt left on a terminating collision"),
-      double_field<&Config::stop_penalty_per_dirt>("stop_penalty_per_dirt", "x dirt left on STOP"),
-      double_field<&Config::bump_penalty>("bump_penalty", "a wall bump (collision: bump)"),
-      int_field<&Config::cell_px>("cell_px", "render pixels per cell, 1..64"),
-  };
-  return table;
-}
-
-const Field& find_field(std::string_view name) {
-  for (const Field& f : field_table()) {
-    if (f.info.name == name) return f;
+// An enum's value by name: svc.proto's without the prefix, in any case, or in full
+// ("rooms", "ROOMS", "GENERATOR_ROOMS").
+template <class E>
+E parse_enum(std::string_view field, std::string_view text) {
+  const std::string v = lower(text);
+  std::string choices;
+  for (const auto& e : enum_values<E>()) {
+    const std::string_view n = e.name;
+    if (v == n || (v.size() > n.size() && v.ends_with(n) && v[v.size() - n.size() - 1] == '_'))
+      return e.value;
+    choices += (choices.empty() ? "" : ", ") + std::string(n);
   }
-  throw ConfigError(std::string(name), "no such configuration field");
+  throw ConfigError(std::string(field), "unknown " + std::string(field) + " '" + std::string(text) +
+                                            "' (expected " + choices + ")");
 }
 
 }  // namespace
 
 void Config::validate() const {
-  if (generator != Generator::kFile) {
-    require_range("height", height, kMinSide, kMaxSide);
-    require_range("width", width, kMinSide, kMaxSide);
-  } else if (map_data.empty() && map_path.empty()) {
+  if (generator == Generator::kFile && map_data.empty() && map_path.empty())
     throw ConfigError("map_data", "the file generator needs a map (map_data or map_path)");
-  }
-  require_range("view_radius", view_radius, 1, kMaxViewRadius);
-  require_range("frames", frames, 1, kMaxFrames);
-  require_range("memory_levels", memory_levels, 1, kMaxMemoryLevels);
-  require_range("memory_compass", memory_compass, 0, 1);
-  require_range("max_steps", max_steps, 1, INT32_MAX);
-  require_range("cell_px", cell_px, 1, kMaxCellPx);
-  const std::pair<std::string_view, double> reals[] = {
-      {"paper_wall_below", paper_wall_below},
-      {"paper_clean_above", paper_clean_above},
-      {"paper_heavy_above", paper_heavy_above},
-      {"reward_dirt", reward_dirt},
-      {"reward_clean", reward_clean},
-      {"reward_visited", reward_visited},
-      {"reward_revisit", reward_revisit},
-      {"reward_visited_min", reward_visited_min},
-      {"reward_heavy_dirt", reward_heavy_dirt},
-      {"wall_penalty_per_dirt", wall_penalty_per_dirt},
-      {"stop_penalty_per_dirt", stop_penalty_per_dirt},
-      {"bump_penalty", bump_penalty},
-  };
-  for (auto [name, value] : reals) require_finite(name, value);
+  // A file map's own size wins over height and width (map_file.cc checks it).
+  const bool sized_by_map = generator == Generator::kFile;
+#define SVC_SIM_INTEGER(name, default_value, min, max)                                \
+  if (!(sized_by_map &&                                                               \
+        (std::string_view(#name) == "height" || std::string_view(#name) == "width"))) \
+    require_range(#name, name, min, max);
+  SVC_V1_CONFIG_INTEGERS(SVC_SIM_INTEGER)
+#undef SVC_SIM_INTEGER
+#define SVC_SIM_REAL(name, default_value) require_finite(#name, name);
+  SVC_V1_CONFIG_REALS(SVC_SIM_REAL)
+#undef SVC_SIM_REAL
   if (!(paper_wall_below <= paper_clean_above)) {
     throw ConfigError("paper_wall_below", "must not exceed paper_clean_above");
   }
@@ -164,20 +105,55 @@ void Config::validate() const {
 }
 
 void Config::set(std::string_view field, std::string_view value) {
-  find_field(field).set(*this, value);
+#define SVC_SIM_INTEGER(name, default_value, min, max) \
+  if (field == #name) return void(name = parse_int(field, value));
+#define SVC_SIM_REAL(name, default_value) \
+  if (field == #name) return void(name = parse_double(field, value));
+#define SVC_SIM_ENUM(name, type, default_constant) \
+  if (field == #name) return void(name = parse_enum<type>(field, value));
+#define SVC_SIM_BYTES(name) \
+  if (field == #name) return void(name = std::string(value));
+  SVC_V1_CONFIG_INTEGERS(SVC_SIM_INTEGER)
+  SVC_V1_CONFIG_REALS(SVC_SIM_REAL)
+  SVC_V1_CONFIG_ENUMS(SVC_SIM_ENUM)
+  SVC_V1_CONFIG_BYTES(SVC_SIM_BYTES)
+#undef SVC_SIM_INTEGER
+#undef SVC_SIM_REAL
+#undef SVC_SIM_ENUM
+#undef SVC_SIM_BYTES
+  if (field == "map_path") return void(map_path = std::string(value));
+  throw ConfigError(std::string(field), "no such configuration field");
 }
 
 std::string Config::get(std::string_view field) const {
-  return find_field(field).get(*this);
+#define SVC_SIM_INTEGER(name, default_value, min, max) \
+  if (field == #name) return std::to_string(name);
+#define SVC_SIM_REAL(name, default_value) \
+  if (field == #name) return format_double(name);
+#define SVC_SIM_ENUM(name, type, default_constant) \
+  if (field == #name) return std::string(name_of(name));
+#define SVC_SIM_BYTES(name) \
+  if (field == #name) return name;
+  SVC_V1_CONFIG_INTEGERS(SVC_SIM_INTEGER)
+  SVC_V1_CONFIG_REALS(SVC_SIM_REAL)
+  SVC_V1_CONFIG_ENUMS(SVC_SIM_ENUM)
+  SVC_V1_CONFIG_BYTES(SVC_SIM_BYTES)
+#undef SVC_SIM_INTEGER
+#undef SVC_SIM_REAL
+#undef SVC_SIM_ENUM
+#undef SVC_SIM_BYTES
+  if (field == "map_path") return map_path;
+  throw ConfigError(std::string(field), "no such configuration field");
 }
 
-const std::vector<Config::FieldInfo>& Config::fields() {
-  static const std::vector<FieldInfo> infos = [] {
-    std::vector<FieldInfo> v;
-    for (const Field& f : field_table()) v.push_back(f.info);
-    return v;
-  }();
-  return infos;
+const std::vector<std::string_view>& Config::fields() {
+  static const std::vector<std::string_view> names = {
+#define SVC_SIM_FIELD(name, ...) #name,
+      SVC_V1_CONFIG_INTEGERS(SVC_SIM_FIELD) SVC_V1_CONFIG_REALS(SVC_SIM_FIELD)
+          SVC_V1_CONFIG_ENUMS(SVC_SIM_FIELD) SVC_V1_CONFIG_BYTES(SVC_SIM_FIELD)
+#undef SVC_SIM_FIELD
+              "map_path"};
+  return names;
 }
 
 std::vector<int> Config::observation_shape() const {
@@ -202,60 +178,13 @@ int Config::observation_high() const {
 }
 
 std::string_view to_string(Generator g) {
-  switch (g) {
-    case Generator::kPaper:
-      return "paper";
-    case Generator::kRooms:
-      return "rooms";
-    case Generator::kFile:
-      return "file";
-  }
-  return "?";
+  return name_of(g);
 }
-
 std::string_view to_string(ObservationMode m) {
-  switch (m) {
-    case ObservationMode::kGray:
-      return "gray";
-    case ObservationMode::kRgb:
-      return "rgb";
-    case ObservationMode::kCells:
-      return "cells";
-    case ObservationMode::kMemory:
-      return "memory";
-  }
-  return "?";
+  return name_of(m);
 }
-
 std::string_view to_string(Collision c) {
-  return c == Collision::kBump ? "bump" : "terminate";
-}
-
-Generator parse_generator(std::string_view s) {
-  const std::string v = lower(s);
-  if (v == "paper") return Generator::kPaper;
-  if (v == "rooms") return Generator::kRooms;
-  if (v == "file") return Generator::kFile;
-  throw ConfigError("generator",
-                    "unknown generator '" + std::string(s) + "' (expected paper, rooms or file)");
-}
-
-ObservationMode parse_observation(std::string_view s) {
-  const std::string v = lower(s);
-  if (v == "gray" || v == "grey") return ObservationMode::kGray;
-  if (v == "rgb") return ObservationMode::kRgb;
-  if (v == "cells") return ObservationMode::kCells;
-  if (v == "memory") return ObservationMode::kMemory;
-  throw ConfigError("observation", "unknown observation mode '" + std::string(s) +
-                                       "' (expected gray, rgb, cells or memory)");
-}
-
-Collision parse_collision(std::string_view s) {
-  const std::string v = lower(s);
-  if (v == "terminate") return Collision::kTerminate;
-  if (v == "bump") return Collision::kBump;
-  throw ConfigError("collision",
-                    "unknown collision mode '" + std::string(s) + "' (expected terminate or bump)");
+  return name_of(c);
 }
 
 }  // namespace svc::sim

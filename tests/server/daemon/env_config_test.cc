@@ -1,6 +1,6 @@
-// EnvConfig <-> sim::Config, derived from the descriptor: every protocol field but map_data is
-// the simulator's setting of the same name, values survive the round trip, and values no
-// simulator configuration can hold are INVALID_ARGUMENT naming the field.
+// EnvConfig <-> sim::Config, both generated from svc.proto: every protocol field is the
+// simulator's setting of the same name with the same default, values survive the round trip,
+// and values no simulator configuration can hold are INVALID_ARGUMENT naming the field.
 #include "svc/daemon/env_config.h"
 
 #include <catch2/catch.hpp>
@@ -29,14 +29,34 @@ std::string field_of(const v1::EnvConfig& config) {
 
 }  // namespace
 
-TEST_CASE("every EnvConfig field but map_data is a simulator setting of the same name") {
+TEST_CASE("every EnvConfig field is a simulator setting of the same name and default") {
   std::set<std::string> sim_fields;
-  for (const auto& f : svc::sim::Config::fields()) sim_fields.insert(std::string(f.name));
+  for (const auto& f : svc::sim::Config::fields()) sim_fields.insert(std::string(f));
+  const svc::sim::Config defaults;
+  v1::EnvConfig unset, resolved;
+  to_proto_config(to_sim_config(unset), defaults.height, defaults.width, &resolved);
   const auto* descriptor = v1::EnvConfig::descriptor();
+  const auto* reflection = resolved.GetReflection();
   for (int i = 0; i < descriptor->field_count(); ++i) {
-    const std::string name = descriptor->field(i)->name();
-    INFO(name);
-    if (name != "map_data") CHECK(sim_fields.count(name) == 1);
+    const auto& field = *descriptor->field(i);
+    INFO(field.name());
+    CHECK(sim_fields.count(field.name()) == 1);
+    // The unset field's value in force is its documented default (option default_value).
+    const double documented = field.options().GetExtension(v1::default_value);
+    switch (field.cpp_type()) {
+      case google::protobuf::FieldDescriptor::CPPTYPE_UINT32:
+        CHECK(reflection->GetUInt32(resolved, &field) == documented);
+        CHECK(defaults.get(field.name()) == std::to_string(std::uint32_t(documented)));
+        break;
+      case google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE:
+        CHECK(reflection->GetDouble(resolved, &field) == documented);
+        break;
+      case google::protobuf::FieldDescriptor::CPPTYPE_ENUM:
+        CHECK(reflection->GetEnumValue(resolved, &field) == documented);
+        break;
+      default:  // map_data: never echoed back
+        CHECK_FALSE(reflection->HasField(resolved, &field));
+    }
   }
 }
 

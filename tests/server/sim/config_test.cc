@@ -94,7 +94,7 @@ TEST_CASE("fields are set and read by name", "[config]") {
   CHECK(c.reward_clean == -0.5);
   CHECK(c.get("generator") == "rooms");
   CHECK(c.get("reward_clean") == "-0.5");
-  for (const auto& f : Config::fields()) CHECK_NOTHROW(c.get(f.name));
+  for (const auto& f : Config::fields()) CHECK_NOTHROW(c.get(f));
 }
 
 TEST_CASE("bad names and values given by name are errors naming the field", "[config]") {

@@ -1,8 +1,7 @@
 // The environment configuration between the wire and the simulator: proto EnvConfig to
-// sim::Config (unset fields keep SPEC.md's defaults), and back, every field resolved, for the
-// spec a make answers with. Derived from EnvConfig's descriptor: every field but map_data is
-// the simulator's text setting of the same name (sim::Config::set/get), enums by their value
-// names without the prefix in lower case (GENERATOR_ROOMS is "rooms").
+// sim::Config (unset fields keep their defaults), and back, every field resolved, for the
+// spec a make answers with. Both are generated from svc.proto's EnvConfig (svc/v1/
+// vocabulary.h), so the conversion is field by field, enums by their numbers.
 #pragma once
 
 #include "svc/sim/config.h"

@@ -1,63 +1,95 @@
-// The one configuration of an environment: every number of SPEC.md is a field here, with
-// SPEC.md's default. `validate()` rejects a bad configuration with a ConfigError naming
-// the field, so nothing downstream needs to re-check.
+// The one configuration of an environment. Its fields, their defaults and their ranges are
+// svc.proto's EnvConfig (the options default_value, min_value, max_value), generated into
+// svc/v1/vocabulary.h: a setting is added or changed there alone. Integers (uint32 on the wire)
+// are ints here, enums the simulator's enums of the same values. `validate()` rejects a bad
+// configuration with a ConfigError naming the field, so nothing downstream re-checks.
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "svc/v1/vocabulary.h"
+
 namespace svc::sim {
 
-enum class Generator { kPaper, kRooms, kFile };
-enum class ObservationMode { kGray, kRgb, kCells, kMemory };
-enum class Collision { kTerminate, kBump };
+// svc.proto's Generator, ObservationMode and Collision, with their numbers (kPaper, kRooms,
+// kFile; kGray, kRgb, kCells, kMemory; kTerminate, kBump).
+#define SVC_SIM_VALUE(constant, name, number) constant = number,
+enum class Generator { SVC_V1_VALUES_Generator(SVC_SIM_VALUE) };
+enum class ObservationMode { SVC_V1_VALUES_ObservationMode(SVC_SIM_VALUE) };
+enum class Collision { SVC_V1_VALUES_Collision(SVC_SIM_VALUE) };
+#undef SVC_SIM_VALUE
 
-inline constexpr int kMinSide = 8;
-inline constexpr int kMaxSide = 1024;
-inline constexpr int kMaxViewRadius = 32;
-inline constexpr int kMaxFrames = 16;
-inline constexpr int kMaxCellPx = 64;
-inline constexpr int kMaxMemoryLevels = 5;
+// Every value of such an enum with its name in svc.proto, without the prefix and in lower
+// case ("rooms", "memory", "bump"): enum_values<Generator>().
+template <class E>
+struct EnumValue {
+  std::string_view name;
+  E value;
+};
+template <class E>
+struct EnumValues;
+#define SVC_SIM_VALUE(constant, name, number) {name, E::constant},
+#define SVC_SIM_VALUES(type)                                                        \
+  template <>                                                                       \
+  struct EnumValues<type> {                                                         \
+    using E = type;                                                                 \
+    static constexpr EnumValue<type> all[] = {SVC_V1_VALUES_##type(SVC_SIM_VALUE)}; \
+  };
+SVC_SIM_VALUES(Generator)
+SVC_SIM_VALUES(ObservationMode)
+SVC_SIM_VALUES(Collision)
+#undef SVC_SIM_VALUES
+#undef SVC_SIM_VALUE
+template <class E>
+constexpr std::span<const EnumValue<E>> enum_values() {
+  return EnumValues<E>::all;
+}
+
+// An integer setting's name, default and range.
+struct IntegerField {
+  std::string_view name;
+  int default_value, min, max;
+};
+inline constexpr IntegerField kIntegerFields[] = {
+#define SVC_SIM_INTEGER(name, default_value, min, max) {#name, default_value, min, max},
+    SVC_V1_CONFIG_INTEGERS(SVC_SIM_INTEGER)
+#undef SVC_SIM_INTEGER
+};
+constexpr const IntegerField& integer_field(std::string_view name) {
+  for (const IntegerField& f : kIntegerFields)
+    if (f.name == name) return f;
+  throw "no such integer field";
+}
+// A map's side, which a map file must keep too.
+inline constexpr int kMinSide = integer_field("height").min;
+inline constexpr int kMaxSide = integer_field("height").max;
 
 struct Config {
-  // World
-  int height = 100;  // cells, kMinSide..kMaxSide; a file map's own size overrides it
-  int width = 100;
-  Generator generator = Generator::kPaper;
-  std::string map_path;  // file generator: a PNG or text map on this machine
-  std::string map_data;  // file generator: the bytes of such a file (wins over map_path)
-  // paper generator: z ~ N(0,1) per interior cell; z < wall_below is WALL, z > heavy_above
-  // HEAVY_DIRT, clean_above < z <= heavy_above CLEAN, the rest DIRT.
-  double paper_wall_below = -1.0;
-  double paper_clean_above = 1.0;
-  double paper_heavy_above = 2.0;
-
-  // Sensor and observation
-  int view_radius = 5;  // the window is (2r+1) x (2r+1) cells
-  int frames = 4;       // stacked frames, oldest first (not memory: it has no frames)
-  ObservationMode observation = ObservationMode::kGray;
-  int memory_levels = 4;   // memory observation: scales 3^0 .. 3^(L-1), 1..kMaxMemoryLevels
-  int memory_compass = 0;  // memory observation: 1 adds the compass planes (compass.h)
-
-  // Episode
-  int max_steps = 20000;  // truncation
-  Collision collision = Collision::kTerminate;
-
-  // Rewards
-  double reward_dirt = 1.0;
-  double reward_clean = -0.2;
-  double reward_visited = -0.2;      // entering VISITED: reward_visited + reward_revisit *
-  double reward_revisit = -0.1;      //   earlier visits of that cell,
-  double reward_visited_min = -1.0;  //   but never below reward_visited_min
-  double reward_heavy_dirt = -1.0;
-  double wall_penalty_per_dirt = -1.0;  // x dirt cells left, when a wall ends the episode
-  double stop_penalty_per_dirt = -1.0;  // x dirt cells left, on STOP
-  double bump_penalty = -1.0;           // collision: bump
-
-  // Render
-  int cell_px = 8;
+  // Every field of EnvConfig with its default: height, width, view_radius, frames, max_steps,
+  // cell_px, memory_levels, memory_compass; reward_dirt, reward_clean, reward_visited,
+  // reward_revisit, reward_visited_min, reward_heavy_dirt, wall_penalty_per_dirt,
+  // stop_penalty_per_dirt, bump_penalty, paper_wall_below, paper_clean_above,
+  // paper_heavy_above; generator, observation, collision; map_data (docs/world.md says what
+  // each does).
+#define SVC_SIM_INTEGER(name, default_value, min, max) int name = default_value;
+#define SVC_SIM_REAL(name, default_value) double name = default_value;
+#define SVC_SIM_ENUM(name, type, default_constant) type name = type::default_constant;
+#define SVC_SIM_BYTES(name) std::string name;
+  SVC_V1_CONFIG_INTEGERS(SVC_SIM_INTEGER)
+  SVC_V1_CONFIG_REALS(SVC_SIM_REAL)
+  SVC_V1_CONFIG_ENUMS(SVC_SIM_ENUM)
+  SVC_V1_CONFIG_BYTES(SVC_SIM_BYTES)
+#undef SVC_SIM_INTEGER
+#undef SVC_SIM_REAL
+#undef SVC_SIM_ENUM
+#undef SVC_SIM_BYTES
+  // The file generator's map as a file on this machine, for in-process use (svc-sim-demo);
+  // map_data wins over it. Not on the wire: the server reads no paths.
+  std::string map_path;
 
   // Throws ConfigError naming the first invalid field.
   void validate() const;
@@ -66,15 +98,12 @@ struct Config {
   // command lines and key=value configuration. Unknown names and bad values are ConfigErrors.
   void set(std::string_view field, std::string_view value);
   std::string get(std::string_view field) const;
+  // Every field settable by name: EnvConfig's, in svc.proto's order, then map_path.
+  static const std::vector<std::string_view>& fields();
 
-  struct FieldInfo {
-    std::string_view name;
-    std::string_view help;
-  };
-  // Every field settable by name, in declaration order.
-  static const std::vector<FieldInfo>& fields();
-
-  int view_side() const { return 2 * view_radius + 1; }
+  int view_side() const {
+    return 2 * view_radius + 1;
+  }
   // Shape of one observation, C order: [frames, side, side], [side, side, 3] or, for memory,
   // [6 memory_levels + 2 (+ 10 with memory_compass), side, side].
   std::vector<int> observation_shape() const;
@@ -84,11 +113,9 @@ struct Config {
   int memory_planes() const;
 };
 
+// The value's name in svc.proto without its prefix, in lower case ("rooms", "memory", "bump").
 std::string_view to_string(Generator g);
 std::string_view to_string(ObservationMode m);
 std::string_view to_string(Collision c);
-Generator parse_generator(std::string_view s);          // throws ConfigError("generator")
-ObservationMode parse_observation(std::string_view s);  // throws ConfigError("observation")
-Collision parse_collision(std::string_view s);          // throws ConfigError("collision")
 
 }  // namespace svc::sim
