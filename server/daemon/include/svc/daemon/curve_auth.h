@@ -28,15 +28,16 @@ class CurveAuth {
   void secure(zmq::socket_t& socket, const std::string& secret_key);
 
  private:
-  void serve_zap();
-  void watch_handshakes();
+  // The threads' loops, until stop_: ZAP requests answered on `zap`, failed handshakes read
+  // off `monitor`.
+  void serve_zap(zmq::socket_t& zap);
+  void watch_handshakes(zmq::socket_t& monitor);
 
   zmq::context_t& context_;
   std::set<std::string> authorized_;
   std::shared_ptr<spdlog::logger> log_;
   std::atomic<bool> stop_{false};
   std::thread zap_thread_, monitor_thread_;
-  bool monitoring_ = false;
 };
 
 }  // namespace svc::daemon
