@@ -16,10 +16,13 @@ services:
       target: server
     image: svc-server:latest
     # The server binds its own container address, named explicitly: it never listens on
-    # every interface unless told to.
-    command: ["sh", "-c", "exec svc-server --bind tcp://$$(hostname -i):5555"]
+    # every interface unless told to. Its Prometheus metrics are on port 9555 of the same
+    # address (docs/operations.md has a scrape config).
+    command:
+      ["sh", "-c", "exec svc-server --bind tcp://$$(hostname -i):5555 --metrics $$(hostname -i):9555"]
     expose:
       - "5555"
+      - "9555"
   agent:
     build:
       context: ..

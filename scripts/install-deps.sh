@@ -44,12 +44,17 @@ CONTAINER_CHECK_PACKAGES=(
 PROFILE_PACKAGES=(
   valgrind
 )
+# The metrics tests (tests/server/daemon/metrics_test.cc) check svc-server's /metrics page and
+# docs/operations.md's scrape config with promtool, from Debian's Prometheus (nothing is started).
+METRICS_TEST_PACKAGES=(
+  prometheus
+)
 
 case "${1:-all}" in
   build) PACKAGES=("${BUILD_PACKAGES[@]}") ;;
   server) PACKAGES=("${SERVER_LIBRARIES[@]}") ;;
   runtime) PACKAGES=("${SERVER_LIBRARIES[@]}" "${AGENT_LIBRARIES[@]}" "${PYTHON_PACKAGES[@]}") ;;
-  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}" "${PYTHON_DEV_PACKAGES[@]}") ;;
+  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}" "${PYTHON_DEV_PACKAGES[@]}" "${METRICS_TEST_PACKAGES[@]}") ;;
   container-check) PACKAGES=("${CONTAINER_CHECK_PACKAGES[@]}") ;;
   profile) PACKAGES=("${PROFILE_PACKAGES[@]}") ;;
   *) echo "usage: $0 [all|build|server|runtime|container-check|profile]" >&2; exit 2 ;;

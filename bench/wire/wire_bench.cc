@@ -1,9 +1,11 @@
 // wire_bench: what the wire costs. (a) the floor: a bare ZeroMQ DEALER/ROUTER ping-pong with
 // the reply size of one step; (b) one environment stepped in lock-step; (c) batches of N
 // copies a request; (d) the server's resident memory holding 4096 copies of 100 x 100;
-// (e) head-of-line blocking: a light client's latency beside heavy ones (head_of_line.h).
+// (e) head-of-line blocking: a light client's latency beside heavy ones (head_of_line.h);
+// (f) what --metrics costs: the same steps against a server without it and one with it,
+// scraped ten times a second meanwhile.
 // Every loop is bounded by time and count. Readable lines, then one JSON object.
-//   wire_bench [--scenario all|throughput|hol] [--server BINARY] [svc-server flags...]
+//   wire_bench [--scenario all|throughput|hol|metrics] [--server BINARY] [svc-server flags...]
 // (--server measures another build's server, e.g. for a before/after table.)
 #include <signal.h>
 #include <sys/prctl.h>
@@ -24,6 +26,7 @@
 #include <zmq.hpp>
 
 #include "head_of_line.h"
+#include "http_get.h"
 #include "server_process.h"
 #include "svc/client/client.h"
 
@@ -193,6 +196,53 @@ std::vector<std::uint8_t> random_actions(int n, std::uint32_t& state) {
   return a;
 }
 
+// Steps per second against a server without --metrics and one with it, their windows taken
+// in turn, while a thread scrapes the second far more often than Prometheus would.
+struct MetricsCost {
+  int copies = 0;
+  double off = 0, on = 0;
+  long scrapes = 0;
+};
+
+std::vector<MetricsCost> measure_metrics_cost(const std::string& binary,
+                                              const std::vector<std::string>& args) {
+  std::vector<std::string> with = args;
+  with.insert(with.end(), {"--metrics", "127.0.0.1:0"});
+  svc::testing::ServerProcess off(binary, args), on(binary, with);
+  svc::Client a(off.endpoint()), b(on.endpoint());
+  std::atomic<bool> stop{false};
+  std::atomic<long> scrapes{0};
+  std::thread scraper([&] {
+    while (!stop) {
+      if (svc::testing::http_get(on.metrics_address()).status == 200) ++scrapes;
+      std::this_thread::sleep_for(100ms);
+    }
+  });
+  v1::EnvConfig bump;
+  bump.set_collision(v1::COLLISION_BUMP);
+  std::vector<MetricsCost> costs;
+  std::uint32_t state = 3;
+  for (int n : {1, 256}) {
+    const auto ha = a.make(bump, n, 100).handle, hb = b.make(bump, n, 100).handle;
+    a.reset(ha);
+    b.reset(hb);
+    std::vector<std::vector<std::uint8_t>> actions;
+    for (int k = 0; k < 8; ++k) actions.push_back(random_actions(n, state));
+    svc::Batch batch_a, batch_b;
+    int ka = 0, kb = 0;
+    const long scrapes_before = scrapes;
+    const auto [off_rate, on_rate] =
+        per_second_interleaved([&] { a.step(ha, actions[ka++ & 7], batch_a); },
+                               [&] { b.step(hb, actions[kb++ & 7], batch_b); });
+    costs.push_back({n, off_rate * n, on_rate * n, scrapes - scrapes_before});
+    a.close(ha);
+    b.close(hb);
+  }
+  stop = true;
+  scraper.join();
+  return costs;
+}
+
 void print_latency_json(const char* name, const svc::bench::Latency& l) {
   std::printf(", \"%s_p50_ms\": %.3f, \"%s_p99_ms\": %.3f, \"%s_max_ms\": %.3f", name, l.p50_ms,
               name, l.p99_ms, name, l.max_ms);
@@ -216,12 +266,14 @@ int main(int argc, char** argv) {
       server_args.emplace_back(argv[i]);
     }
   }
-  if (scenario != "all" && scenario != "throughput" && scenario != "hol") {
-    std::fprintf(stderr, "wire_bench: --scenario is all, throughput or hol, not %s\n",
+  if (scenario != "all" && scenario != "throughput" && scenario != "hol" && scenario != "metrics") {
+    std::fprintf(stderr, "wire_bench: --scenario is all, throughput, hol or metrics, not %s\n",
                  scenario.c_str());
     return 2;
   }
-  const bool throughput = scenario != "hol", head_of_line = scenario != "throughput";
+  const bool throughput = scenario == "all" || scenario == "throughput",
+             head_of_line = scenario == "all" || scenario == "hol",
+             metrics = scenario == "all" || scenario == "metrics";
   svc::testing::ServerProcess server(binary, server_args);
   svc::Client client(server.endpoint());
   std::printf("svc wire_bench against %s (svc-server %s, pid %d), load average %s\n",
@@ -316,6 +368,16 @@ int main(int argc, char** argv) {
   }
   svc::bench::HeadOfLine hol;
   if (head_of_line) hol = svc::bench::measure_head_of_line(server.endpoint(), {});
+  std::vector<MetricsCost> metrics_cost;
+  if (metrics) {
+    metrics_cost = measure_metrics_cost(binary, server_args);
+    for (const MetricsCost& m : metrics_cost) {
+      std::printf(
+          "(f) --metrics, %3d copies/request: %.0f env steps/s without, %.0f with (%.3f x), "
+          "%ld scrapes meanwhile\n",
+          m.copies, m.off, m.on, m.on / m.off, m.scrapes);
+    }
+  }
   std::printf("load average %s\n", load_average().c_str());
 
   std::printf("{\"load_average\": \"%s\"", load_average().c_str());
@@ -343,6 +405,12 @@ int main(int argc, char** argv) {
                 hol.render_loop.alone_per_s, hol.render_loop.beside_per_s);
     std::printf(", \"steps_4096_per_s_alone\": %.0f, \"steps_4096_per_s_beside\": %.0f",
                 hol.big_steps.alone_per_s, hol.big_steps.beside_per_s);
+  }
+  for (const MetricsCost& m : metrics_cost) {
+    std::printf(
+        ", \"metrics_off_steps_per_s_%d\": %.0f, \"metrics_on_steps_per_s_%d\": %.0f, "
+        "\"metrics_on_over_off_%d\": %.3f",
+        m.copies, m.off, m.copies, m.on, m.copies, m.on / m.off);
   }
   std::printf("}\n");
   return 0;

@@ -13,6 +13,8 @@ add_library(svc_server_core STATIC
   src/map_size_guard.cc
   src/reply.cc
   src/request_cost.cc
+  src/request_metrics.cc
+  src/metrics_page.cc
   src/server_core.cc
 )
 add_library(svc::server_core ALIAS svc_server_core)
@@ -23,11 +25,13 @@ target_link_libraries(svc_server_core
 target_compile_definitions(svc_server_core PRIVATE SVC_VERSION="${PROJECT_VERSION}")
 
 add_executable(svc-server src/main.cc src/curve_auth.cc src/socket_loop.cc src/client_queues.cc
-                          src/request_workers.cc src/reply_message.cc)
+                          src/request_workers.cc src/reply_message.cc
+                          src/metrics_server.cc)
 target_link_libraries(svc-server PRIVATE svc_server_core svc_curve cppzmq CLI11::CLI11 svc_warnings)
 install(TARGETS svc-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)
 
-# Starts a svc-server as a child process on a free loopback port: for tests and benchmarks.
-add_library(svc_server_process STATIC testing/server_process.cc)
+# Starts a svc-server as a child process on a free loopback port, and fetches its metrics:
+# for tests and benchmarks.
+add_library(svc_server_process STATIC testing/server_process.cc testing/http_get.cc)
 target_include_directories(svc_server_process PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing)
 target_link_libraries(svc_server_process PUBLIC svc_proto cppzmq PRIVATE svc_warnings)

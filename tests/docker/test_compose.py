@@ -4,7 +4,8 @@
 No Docker engine runs here, so the file is checked for what compose would do with it: it
 parses; every service's image is built from a Dockerfile stage that exists; every command
 names a program of the build and only flags that program's ``--help`` lists; the agent
-connects to the port the server binds and exposes; and the scale-out example (in this file's
+connects to the port the server binds and exposes; the server's metrics are on its container
+address, on a port it exposes; and the scale-out example (in this file's
 header and in the README) connects to exactly the replicas ``--scale server=N`` starts, under
 the names compose gives them (``<project>-<service>-<n>``, the project being the folder of
 the compose file unless the file sets ``name``).
@@ -120,6 +121,14 @@ class ComposeFile(unittest.TestCase):
         argv = command_words(self.services["agent"]["command"])
         self.assertEqual(argv[argv.index("--connect") + 1], f"tcp://server:{port}")
         self.assertIn("server", self.services["agent"]["depends_on"])
+
+    def test_metrics_are_served_on_the_container_address_and_exposed(self):
+        argv = command_words(self.services["server"]["command"])
+        self.assertIn("--metrics", argv, "the server serves no metrics")
+        m = re.fullmatch(r"\$\(hostname -i\):(\d+)", argv[argv.index("--metrics") + 1])
+        self.assertIsNotNone(m, "the metrics are not bound to the container address")
+        self.assertIn(m.group(1), [str(p) for p in self.services["server"]["expose"]])
+        self.assertNotEqual(m.group(1), self.server_port())
 
     def test_scale_out_examples_use_the_endpoints_compose_gives(self):
         project = self.compose.get("name") or os.path.basename(os.path.dirname(COMPOSE))

@@ -47,6 +47,7 @@ std::shared_ptr<Handle> HandleTable::add(Handle handle, Reservation reservation)
   // The reservation's copies and cells are the handle's now.
   reservation.table_ = nullptr;
   handles_.emplace(shared->id, shared);
+  ++handles_per_owner_[shared->owner];
   return shared;
 }
 
@@ -89,6 +90,10 @@ void HandleTable::touch(Handle& handle, Clock::time_point when) {
 ClosedHandle HandleTable::erase(Map::iterator it, Clock::time_point now) {
   std::shared_ptr<Handle> h = std::move(it->second);
   handles_.erase(it);
+  if (const auto owner = handles_per_owner_.find(h->owner);
+      owner != handles_per_owner_.end() && --owner->second == 0) {
+    handles_per_owner_.erase(owner);
+  }
   const int copies = h->env->size();
   copies_total_ -= static_cast<std::uint64_t>(copies);
   cells_total_ -= h->cells;
@@ -117,6 +122,11 @@ std::vector<ClosedHandle> HandleTable::reap(Clock::time_point now, Clock::durati
 std::size_t HandleTable::size() const {
   std::lock_guard lock(mutex_);
   return handles_.size();
+}
+
+std::size_t HandleTable::clients() const {
+  std::lock_guard lock(mutex_);
+  return handles_per_owner_.size();
 }
 
 std::uint64_t HandleTable::copies_total() const {

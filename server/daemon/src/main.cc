@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,8 @@
 
 #include "svc/curve/keys.h"
 #include "svc/daemon/curve_auth.h"
+#include "svc/daemon/metrics_page.h"
+#include "svc/daemon/metrics_server.h"
 #include "svc/daemon/server_core.h"
 #include "svc/daemon/socket_loop.h"
 
@@ -51,6 +54,8 @@ void write_endpoint_file(const std::string& path, const std::string& endpoint) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const double started =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   svc::daemon::Limits limits;
   std::string bind = "tcp://127.0.0.1:5555";
   std::string log_level = "info";
@@ -90,6 +95,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   app.add_option("--endpoint-file", endpoint_file,
                  "write the bound endpoint to this file once serving (for tools and tests)");
+  std::string metrics_address, metrics_endpoint_file;
+  app.add_option("--metrics", metrics_address,
+                 "serve Prometheus metrics over HTTP at HOST:PORT/metrics (PORT alone: "
+                 "loopback; name another address to serve a network; port 0 picks a free one); "
+                 "off by default");
+  app.add_option("--metrics-endpoint-file", metrics_endpoint_file,
+                 "write the metrics' bound HOST:PORT to this file once serving (for tools and "
+                 "tests)")
+      ->needs("--metrics");
   std::string curve_key_file, curve_authorized_file;
   auto* curve_key_option =
       app.add_option("--curve-secret-key", curve_key_file,
@@ -169,7 +183,37 @@ int main(int argc, char** argv) {
     const std::string endpoint = router.get(zmq::sockopt::last_endpoint);
 
     svc::daemon::ServerCore core(limits, threads, log);
+    if (!metrics_address.empty()) core.count_metrics();
     svc::daemon::SocketLoop loop(router, core, threads, log);
+    // Started with the stop signals still blocked, as every thread but the socket loop's.
+    std::unique_ptr<svc::daemon::MetricsServer> metrics;
+    if (!metrics_address.empty()) {
+      try {
+        metrics = std::make_unique<svc::daemon::MetricsServer>(
+            metrics_address,
+            [&core, &loop, &limits, started] {
+              svc::daemon::ServerGauges g;
+              g.clients = core.handles().clients();
+              g.handles = core.handles().size();
+              g.copies = core.handles().copies_total();
+              g.cells = core.handles().cells_total();
+              g.worker_queue_depth = loop.worker_queue_depth();
+              g.max_copies_total = limits.max_copies_total;
+              g.max_cells_total = limits.max_cells_total;
+              g.start_time_seconds = started;
+              svc::daemon::read_process_gauges(g);
+              return svc::daemon::metrics_page(*core.metrics(), g);
+            },
+            log);
+      } catch (const std::exception& e) {
+        log->critical("cannot serve metrics: {}", e.what());
+        return 1;
+      }
+      log->info("metrics on http://{}/metrics", metrics->address());
+      if (!metrics_endpoint_file.empty()) {
+        write_endpoint_file(metrics_endpoint_file, metrics->address());
+      }
+    }
     pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
     log->info(
         "svc-server {} serving protocol v{} on {} ({} threads); limits: {} copies total, {} per "
@@ -189,5 +233,6 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!endpoint_file.empty()) std::remove(endpoint_file.c_str());
+  if (!metrics_endpoint_file.empty()) std::remove(metrics_endpoint_file.c_str());
   return 0;
 }

@@ -4,6 +4,7 @@
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -31,6 +32,7 @@ void RequestWorkers::stop() {
     std::lock_guard lock(mutex_);
     stopping_ = true;
     std::erase_if(jobs_, [](const Job& job) { return !job.request; });
+    count_waiting();
   }
   job_ready_.notify_all();
   for (auto& t : threads_) t.join();
@@ -42,8 +44,16 @@ void RequestWorkers::post(Job job) {
     std::lock_guard lock(mutex_);
     if (stopping_) return;
     jobs_.push_back(std::move(job));
+    count_waiting();
   }
   job_ready_.notify_one();
+}
+
+void RequestWorkers::count_waiting() {
+  waiting_.store(
+      static_cast<std::size_t>(std::count_if(
+          jobs_.begin(), jobs_.end(), [](const Job& job) { return job.request != nullptr; })),
+      std::memory_order_relaxed);
 }
 
 void RequestWorkers::post_housekeeping() {
@@ -69,6 +79,7 @@ void RequestWorkers::run() {
       if (jobs_.empty()) return;  // stopping, and every request posted taken
       job = std::move(jobs_.front());
       jobs_.pop_front();
+      count_waiting();
     }
     Done done;
     if (job.request) {

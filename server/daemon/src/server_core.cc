@@ -143,6 +143,11 @@ void ServerCore::serve(std::string_view client, const v1::Request& request, Repl
   } catch (const std::exception& e) {
     failed(v1::Error::INTERNAL, "", std::string("internal error: ") + e.what());
   }
+  if (metrics_) {
+    const v1::Response& r = reply.response();
+    metrics_->count(RequestMetrics::kind_of(request.payload_case()),
+                    r.has_error() ? r.error().code() : v1::Error::OK, Clock::now() - started);
+  }
 }
 
 std::string ServerCore::handle(std::string_view client, std::string_view request,
@@ -161,6 +166,7 @@ void ServerCore::refuse(std::string_view client, v1::Error::Code code, const std
                         Reply& reply, std::uint64_t request_id) {
   ++requests_;
   fail(client, "unknown", request_id, code, "", message, reply);
+  if (metrics_) metrics_->count(RequestMetrics::kUnknown, code, std::chrono::nanoseconds(0));
 }
 
 std::uint64_t ServerCore::request_id_of(std::string_view bytes) {
@@ -343,6 +349,7 @@ std::shared_ptr<Handle> ServerCore::step(std::string_view client, const v1::Step
   });
   encode_finals(env, batch);
   reply.set_observations(handle, env.observations());
+  if (metrics_) metrics_->count_env_steps(static_cast<std::uint64_t>(env.size()));
   return handle;
 }
 

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
@@ -64,6 +65,11 @@ ServerProcess::ServerProcess(std::string binary, std::vector<std::string> args, 
                                    "tcp://127.0.0.1:" + (port ? std::to_string(port) : "*"),
                                    "--endpoint-file", endpoint_file};
   argv.insert(argv.end(), args.begin(), args.end());
+  const std::string metrics_file = dir_ + "/metrics";
+  const bool metrics = std::find(args.begin(), args.end(), "--metrics") != args.end();
+  if (metrics && std::find(args.begin(), args.end(), "--metrics-endpoint-file") == args.end()) {
+    argv.insert(argv.end(), {"--metrics-endpoint-file", metrics_file});
+  }
   std::vector<char*> cargv;
   for (auto& a : argv) cargv.push_back(a.data());
   cargv.push_back(nullptr);
@@ -96,6 +102,14 @@ ServerProcess::ServerProcess(std::string binary, std::vector<std::string> args, 
     endpoint.pop_back();
   }
   endpoint_ = endpoint;
+  // Written before the endpoint file.
+  if (metrics) {
+    metrics_address_ = read_file(metrics_file);
+    while (!metrics_address_.empty() &&
+           std::isspace(static_cast<unsigned char>(metrics_address_.back()))) {
+      metrics_address_.pop_back();
+    }
+  }
   port_ = std::stoi(endpoint_.substr(endpoint_.rfind(':') + 1));
   while (!ping_server(endpoint_, std::chrono::milliseconds(500))) {
     if (!running() || std::chrono::steady_clock::now() > deadline) {

@@ -22,6 +22,8 @@ class ServerProcess {
   ServerProcess& operator=(const ServerProcess&) = delete;
 
   const std::string& endpoint() const { return endpoint_; }
+  // HOST:PORT of the server's metrics when `args` has --metrics, empty otherwise.
+  const std::string& metrics_address() const { return metrics_address_; }
   int port() const { return port_; }
   pid_t pid() const { return pid_; }
   bool running();
@@ -41,6 +43,7 @@ class ServerProcess {
   std::string dir_;
   std::string log_path_;
   std::string endpoint_;
+  std::string metrics_address_;
   int port_ = 0;
   pid_t pid_ = -1;
   int status_ = 0;

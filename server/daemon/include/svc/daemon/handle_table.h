@@ -89,6 +89,8 @@ class HandleTable {
   std::vector<ClosedHandle> reap(Clock::time_point now, Clock::duration timeout);
 
   std::size_t size() const;
+  // Clients holding at least one handle.
+  std::size_t clients() const;
   std::uint64_t copies_total() const;
   std::uint64_t cells_total() const;
 
@@ -100,6 +102,7 @@ class HandleTable {
 
   mutable std::mutex mutex_;
   Map handles_;
+  std::unordered_map<std::string, int> handles_per_owner_;  // for clients(), without a scan
   std::uint64_t next_id_;
   std::uint64_t copies_total_ = 0;  // reserved ones included
   std::uint64_t cells_total_ = 0;

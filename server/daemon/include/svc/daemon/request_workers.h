@@ -5,6 +5,7 @@
 // freeing thousands of copies is slow work as well.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <memory>
@@ -39,6 +40,9 @@ class RequestWorkers {
   // Reap idle handles and give freed memory back to the system.
   void post_housekeeping();
 
+  // Requests posted that no worker has started yet; any thread may ask.
+  std::size_t waiting() const { return waiting_.load(std::memory_order_relaxed); }
+
   // Readable while finished jobs wait to be taken.
   int notify_fd() const { return event_fd_; }
   // Appends the finished jobs to `out`.
@@ -53,12 +57,14 @@ class RequestWorkers {
   void run();
   void serve(Job& job, Reply& reply, Done& done);
   void housekeeping();
+  void count_waiting();  // with mutex_ held
 
   ServerCore& core_;
   int event_fd_ = -1;
   std::mutex mutex_;
   std::condition_variable job_ready_;
   std::deque<Job> jobs_;
+  std::atomic<std::size_t> waiting_{0};  // requests in jobs_, for waiting()
   std::vector<Done> done_;
   bool stopping_ = false;
   std::uint64_t copies_at_last_trim_ = 0;  // housekeeping's, one at a time

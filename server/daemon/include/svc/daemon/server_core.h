@@ -20,6 +20,7 @@
 #include "svc/daemon/handle_table.h"
 #include "svc/daemon/limits.h"
 #include "svc/daemon/reply.h"
+#include "svc/daemon/request_metrics.h"
 #include "svc/daemon/worker_pool.h"
 #include "svc/v1/svc.pb.h"
 
@@ -69,6 +70,12 @@ class ServerCore {
   // Their copies are freed on the calling thread.
   int reap_idle(Clock::time_point now = Clock::now());
 
+  // Counts every request from now on (`--metrics`); off, serving counts nothing. Call it
+  // before serving starts.
+  void count_metrics() { metrics_ = std::make_unique<RequestMetrics>(); }
+  // nullptr unless counted.
+  const RequestMetrics* metrics() const { return metrics_.get(); }
+
   const Limits& limits() const { return limits_; }
   const HandleTable& handles() const { return handles_; }
   std::uint64_t requests_served() const { return requests_; }
@@ -97,6 +104,7 @@ class ServerCore {
   std::shared_ptr<spdlog::logger> log_;
   HandleTable handles_;
   std::atomic<std::uint64_t> requests_{0}, refused_{0};
+  std::unique_ptr<RequestMetrics> metrics_;
   // handle()'s.
   v1::Request request_;
   Reply reply_;

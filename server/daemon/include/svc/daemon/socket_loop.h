@@ -27,6 +27,9 @@ class SocketLoop {
   // requests in hand, sends their replies and returns.
   void run(const volatile std::sig_atomic_t& stop);
 
+  // Slow requests waiting for a worker thread; any thread may ask.
+  std::size_t worker_queue_depth() const { return workers_.waiting(); }
+
  private:
   bool receive(Incoming& in, bool wait);
   void arrive(Incoming in);
