@@ -100,8 +100,10 @@ struct Client::Impl {
     }
   }
 
-  // The reply to request `id`; replies to earlier requests (given up on) are dropped.
-  const v1::Response& await(std::uint64_t id, SteadyClock::time_point deadline, const char* what) {
+  // The reply to request `id`; replies to earlier requests (given up on) are dropped. With
+  // `leave_batch`, a reset's or step's batch is left to decode_batch(batch_fields).
+  const v1::Response& await(std::uint64_t id, SteadyClock::time_point deadline, const char* what,
+                            bool leave_batch = false) {
     for (;;) {
       const auto left = deadline - SteadyClock::now();
       if (left <= SteadyClock::duration::zero()) give_up(what);
@@ -114,7 +116,7 @@ struct Client::Impl {
       while (reply.more()) {
         if (!socket.recv(reply)) break;
       }
-      if (!parse_reply()) {
+      if (!parse_reply(leave_batch)) {
         throw ProtocolError("the reply from " + endpoint + " to " + what +
                             " is not a protocol v1 Response; is that an svc-server?");
       }
@@ -127,7 +129,7 @@ struct Client::Impl {
   // Reads `reply` into `response`, a batch's observations left in `reply` (`observations`).
   // A step result is read into the previous one after clearing it, which keeps its buffers:
   // parsing from scratch would free and reallocate every column of every batch.
-  bool parse_reply() {
+  bool parse_reply(bool leave_batch) {
     if (response.has_step()) {
       response.mutable_step()->Clear();
       response.clear_request_id();
@@ -136,7 +138,7 @@ struct Client::Impl {
       response.Clear();
     }
     return detail::read_response({static_cast<const char*>(reply.data()), reply.size()}, response,
-                                 observations);
+                                 observations, leave_batch ? &batch_fields : nullptr);
   }
 
   void greet(SteadyClock::time_point deadline) {
@@ -200,7 +202,8 @@ struct Client::Impl {
   v1::Request step_request;  // reused: the hot path allocates as little as it can
   zmq::message_t reply;
   v1::Response response;
-  std::string_view observations;  // the last batch's, in `reply`
+  std::string_view observations;     // the last batch's, in `reply`
+  detail::BatchFields batch_fields;  // the last step's other fields, in `reply`
 };
 
 Client::Client(std::string endpoint, ClientOptions options)
@@ -282,9 +285,14 @@ void Client::receive_step(Batch& out) {
   if (impl_->pending.empty()) throw std::logic_error("receive_step() without a send_step()");
   const Impl::Pending p = impl_->pending.front();
   impl_->pending.pop_front();
-  const auto& r = impl_->await(p.id, p.deadline, "step");
+  const auto& r = impl_->await(p.id, p.deadline, "step", /*leave_batch=*/true);
   impl_->check(r, v1::Response::kStep, "step");
-  detail::decode_batch(r.step().batch(), impl_->observations, out);
+  // Straight from the received bytes into `out`, unless protobuf had to read the reply.
+  if (impl_->batch_fields.read) {
+    detail::decode_batch(impl_->batch_fields, impl_->observations, out);
+  } else {
+    detail::decode_batch(r.step().batch(), impl_->observations, out);
+  }
 }
 
 Rendered Client::render(std::uint64_t handle, int copy, v1::RenderFormat format) {

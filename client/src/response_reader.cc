@@ -60,7 +60,8 @@ bool merge_around(google::protobuf::MessageLite& message, std::string_view bytes
          merge(message, bytes, {skip.end, range.end});
 }
 
-bool read_split(std::string_view bytes, v1::Response& response, std::string_view& observations) {
+bool read_split(std::string_view bytes, v1::Response& response, std::string_view& observations,
+                BatchFields* batch_fields) {
   const Span all{0, bytes.size()};
   Span payload_field, payload;
   int payload_number = v1::Response::kStepFieldNumber;
@@ -90,8 +91,14 @@ bool read_split(std::string_view bytes, v1::Response& response, std::string_view
     out = response.mutable_reset()->mutable_batch();
   }
   if (!merge_around(response, bytes, all, payload_field) ||
-      !merge_around(*answer, bytes, payload, batch_field) ||
-      !merge_around(*out, bytes, batch, observations_field)) {
+      !merge_around(*answer, bytes, payload, batch_field)) {
+    return false;
+  }
+  if (batch_fields) {
+    batch_fields->read = true;
+    batch_fields->before = bytes.substr(batch.begin, observations_field.begin - batch.begin);
+    batch_fields->after = bytes.substr(observations_field.end, batch.end - observations_field.end);
+  } else if (!merge_around(*out, bytes, batch, observations_field)) {
     return false;
   }
   observations = bytes.substr(observations_content.begin,
@@ -101,11 +108,14 @@ bool read_split(std::string_view bytes, v1::Response& response, std::string_view
 
 }  // namespace
 
-bool read_response(std::string_view bytes, v1::Response& response, std::string_view& observations) {
+bool read_response(std::string_view bytes, v1::Response& response, std::string_view& observations,
+                   BatchFields* batch_fields) {
   observations = {};
+  if (batch_fields) *batch_fields = {};
   if (bytes.size() > static_cast<std::size_t>(INT_MAX)) return false;
-  if (read_split(bytes, response, observations)) return response.IsInitialized();
+  if (read_split(bytes, response, observations, batch_fields)) return response.IsInitialized();
   // The general case, from a clean message.
+  if (batch_fields) *batch_fields = {};
   response.Clear();
   CodedInputStream input(reinterpret_cast<const std::uint8_t*>(bytes.data()),
                          static_cast<int>(bytes.size()));

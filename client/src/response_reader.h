@@ -11,9 +11,18 @@
 
 namespace svc::detail {
 
+// A Batch's serialized fields but its observations: the bytes before and after them.
+struct BatchFields {
+  bool read = false;  // false: the batch is in the Response, protobuf read it
+  std::string_view before, after;
+};
+
 // Merges `bytes` into a cleared `response`; false when they are not a Response. For a reset
 // or step, the batch's observations are set in `observations` (a view into `bytes`) and not
-// in the batch; otherwise `observations` is the batch's own (or empty).
-bool read_response(std::string_view bytes, v1::Response& response, std::string_view& observations);
+// in the batch; otherwise `observations` is the batch's own (or empty). With `batch_fields`,
+// a reset's or step's batch is not read either, unless protobuf's parser has to read the
+// whole reply: its other fields are left in `bytes` too, for decode_batch(BatchFields).
+bool read_response(std::string_view bytes, v1::Response& response, std::string_view& observations,
+                   BatchFields* batch_fields = nullptr);
 
 }  // namespace svc::detail

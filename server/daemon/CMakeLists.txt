@@ -8,6 +8,7 @@ add_library(svc_server_core STATIC
   src/limits.cc
   src/env_config.cc
   src/batch_encoder.cc
+  src/batch_wire.cc
   src/worker_pool.cc
   src/handle_table.cc
   src/map_size_guard.cc

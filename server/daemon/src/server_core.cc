@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "svc/daemon/batch_encoder.h"
+#include "svc/daemon/batch_wire.h"
 #include "svc/daemon/env_config.h"
 #include "svc/daemon/map_size_guard.h"
 #include "svc/daemon/request_cost.h"
@@ -342,7 +343,12 @@ std::shared_ptr<Handle> ServerCore::step(std::string_view client, const v1::Step
       reinterpret_cast<const std::uint8_t*>(req.actions().data()), req.actions().size());
   env.check_actions(actions);
   v1::Batch* batch = reply.start_batch(v1::Response::kStep);
-  const BatchColumns columns = prepare_batch(env, batch, /*observations=*/false);
+  BatchColumns columns = prepare_batch(env, batch, /*observations=*/false);
+  // Each range copies its observations into the reply's buffer right after stepping them.
+  columns.observations =
+      reply.place_observations(static_cast<std::size_t>(env.size()) * env.observation_size(),
+                               step_fields_bounds(static_cast<std::size_t>(env.size()),
+                                                  env.autoreset() == sim::Autoreset::kSameStep));
   pool_.parallel_for(env.size(), env.size() / kCopiesPerPart, [&](int begin, int end) {
     env.step_range(actions, begin, end);
     encode_range(env, begin, end, columns);

@@ -1,6 +1,7 @@
 # svc-server: the dispatch core in-process, and the daemon as a real process on loopback.
 find_package(cppzmq REQUIRED)
-add_executable(daemon_core_tests server_core_test.cc env_config_test.cc request_cost_test.cc)
+add_executable(daemon_core_tests server_core_test.cc env_config_test.cc request_cost_test.cc
+                                 batch_wire_test.cc)
 target_link_libraries(daemon_core_tests PRIVATE svc_server_core Catch2::Catch2WithMain svc_warnings)
 svc_catch_tests(daemon_core_tests TEST_PREFIX "daemon_core: ")
 

@@ -25,7 +25,9 @@ struct InfoColumns {
 InfoColumns size_infos(int n, v1::Infos* infos);
 
 struct BatchColumns {
-  std::uint8_t* observations;  // nullptr: the observations are not copied into the Batch
+  // Where encode_range() copies the observations (the Batch's, or a reply's buffer); nullptr:
+  // they are not copied.
+  std::uint8_t* observations;
   float* rewards;
   bool *terminated, *truncated;
   InfoColumns infos;
