@@ -253,7 +253,7 @@ TEST_CASE("bad HTTP requests to --metrics get a 4xx and the server serves on") {
   idle.join();
 }
 
-TEST_CASE("--metrics binds loopback unless an address is named, and a bad one is refused") {
+TEST_CASE("the metrics bind loopback unless an address is named, and a bad address is refused") {
   ServerProcess server(SVC_SERVER_BINARY, {"--metrics", "0", "--log-level", "info"});
   CHECK(server.metrics_address().rfind("127.0.0.1:", 0) == 0);
   CHECK(http_get(server.metrics_address()).status == 200);
