@@ -64,10 +64,11 @@ double per_second(F&& round, int warmup = 200) {
 // Two measurements whose ratio matters, their windows taken in turn so that a change in the
 // machine's load hits both alike.
 template <typename A, typename B>
-std::pair<double, double> per_second_interleaved(A&& a, B&& b, int warmup = 100) {
+std::pair<double, double> per_second_interleaved(A&& a, B&& b, int warmup = 100,
+                                                 int windows = kWindows) {
   for (int i = 0; i < warmup; ++i) a(), b();
   double best_a = 0, best_b = 0;
-  for (int w = 0; w < kWindows; ++w) {
+  for (int w = 0; w < windows; ++w) {
     best_a = std::max(best_a, window_rate(a));
     best_b = std::max(best_b, window_rate(b));
   }
@@ -329,8 +330,9 @@ int main(int argc, char** argv) {
         step.mutable_step()->set_actions(std::string(n, '\0'));
         const std::size_t reply = client.call(step).ByteSizeLong();
         FloorEcho echo_256(step.ByteSizeLong(), reply);
+        // The headline ratio: more windows, so that a loaded machine's noise averages out.
         std::tie(floor_256, requests) = per_second_interleaved(
-            echo_256, [&] { client.step(h, actions[k++ & 7], batch); }, 20);
+            echo_256, [&] { client.step(h, actions[k++ & 7], batch); }, 20, 3 * kWindows);
         reply_256 = reply;
         over_floor_256 = requests / floor_256;
         cpu_floor_256 = cpu_per_round(echo_256.pid(), echo_256, 2000);
