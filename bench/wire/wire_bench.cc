@@ -234,7 +234,7 @@ std::vector<MetricsCost> measure_metrics_cost(const std::string& binary,
     const long scrapes_before = scrapes;
     const auto [off_rate, on_rate] =
         per_second_interleaved([&] { a.step(ha, actions[ka++ & 7], batch_a); },
-                               [&] { b.step(hb, actions[kb++ & 7], batch_b); });
+                               [&] { b.step(hb, actions[kb++ & 7], batch_b); }, 100, 3 * kWindows);
     costs.push_back({n, off_rate * n, on_rate * n, scrapes - scrapes_before});
     a.close(ha);
     b.close(hb);

@@ -80,6 +80,10 @@ const google::protobuf::MessageLite& Reply::payload() const {
 
 std::uint8_t* Reply::place_observations(std::size_t bytes, SizeBounds fields) {
   placed_.data.reset();
+  // Below this, copying the observations costs less than a buffer ZeroMQ takes over (an
+  // allocation of its own besides).
+  constexpr std::size_t kPlacedFrom = 16 << 10;
+  if (bytes < kPlacedFrom) return nullptr;
   const std::size_t low = prefix_size(bytes, fields.low), high = prefix_size(bytes, fields.high);
   if (low != high) return nullptr;
   placed_capacity_ = high + bytes + fields.high;
@@ -116,22 +120,23 @@ void Reply::write(std::uint8_t* out, bool observations_in_place) const {
 
 Reply::Bytes Reply::take() {
   const std::size_t total = size();
+  Bytes bytes;
+  bytes.size = total;
   if (placed_.data && total <= placed_capacity_ &&
       total - fields_size_ - observations_.size() == placed_at_) {
     write(placed_.data.get(), /*observations_in_place=*/true);
-    Bytes bytes = std::move(placed_);
-    bytes.size = total;
-    return bytes;
+    bytes.data = std::move(placed_.data);
   }
   placed_.data.reset();
-  Bytes bytes = allocate(total);
-  write(bytes.data.get(), /*observations_in_place=*/false);
   return bytes;
 }
 
 std::string Reply::serialize() {
   const Bytes bytes = take();
-  return std::string(reinterpret_cast<const char*>(bytes.data.get()), bytes.size);
+  if (bytes.data) return std::string(reinterpret_cast<const char*>(bytes.data.get()), bytes.size);
+  std::string out(bytes.size, '\0');
+  write(reinterpret_cast<std::uint8_t*>(out.data()));
+  return out;
 }
 
 }  // namespace svc::daemon

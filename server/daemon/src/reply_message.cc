@@ -6,13 +6,18 @@
 namespace svc::daemon {
 namespace {
 
-// The reply's own buffer becomes the message: ZeroMQ frees it once it is sent. A small one
-// is copied instead, into the message itself, which then needs no allocation of ZeroMQ's.
-zmq::message_t adopt(Reply::Bytes bytes) {
-  const std::size_t size = bytes.size;
-  if (size <= 64) return zmq::message_t(bytes.data.get(), size);
-  zmq::message_t message(bytes.data.get(), size, [](void* data, void*) { std::free(data); });
-  bytes.data.release();
+// The reply's own buffer becomes the message when it has one (ZeroMQ frees it once it is
+// sent); otherwise the reply is written into a message of ZeroMQ's.
+zmq::message_t message_of(Reply& reply) {
+  Reply::Bytes bytes = reply.take();
+  if (bytes.data) {
+    zmq::message_t message(bytes.data.get(), bytes.size,
+                           [](void* data, void*) { std::free(data); });
+    bytes.data.release();
+    return message;
+  }
+  zmq::message_t message(bytes.size);  // take() sized the reply
+  reply.write(static_cast<std::uint8_t*>(message.data()));
   return message;
 }
 
@@ -21,12 +26,12 @@ zmq::message_t adopt(Reply::Bytes bytes) {
 zmq::message_t to_message(ServerCore& core, std::string_view client, Reply& reply) {
   zmq::message_t message;
   try {
-    message = adopt(reply.take());
+    message = message_of(reply);
   } catch (const std::bad_alloc&) {
     core.refuse(client, v1::Error::RESOURCE_EXHAUSTED,
                 "the server ran out of memory writing the reply; ask for less at once", reply,
                 reply.response().request_id());
-    message = adopt(reply.take());
+    message = message_of(reply);
   }
   reply.clear();
   return message;

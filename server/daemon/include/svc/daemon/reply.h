@@ -30,14 +30,20 @@ class Reply {
   // Everything but the answer to a reset or step, which batch() and observations() hold.
   const v1::Response& response() const { return response_; }
 
-  // The serialized Response, observations included, in a buffer of malloc()'s that the
-  // caller frees (ZeroMQ does, for a message made from it). Valid until the handle is next
-  // used, which the client's next request cannot do before its reply is written.
+  // The serialized Response, observations included: size() bytes, then write() them. Valid
+  // until the handle is next used, which the client's next request cannot do before its
+  // reply is written.
+  std::size_t size();
+  void write(std::uint8_t* out) const { write(out, false); }
+
+  // A big step's reply is written into a buffer of malloc()'s laid out before the step
+  // (place_observations()); take() finishes and hands it over, to be freed by the caller
+  // (ZeroMQ does, for a message made from it), or gives only the size when the reply has no
+  // such buffer or its layout turned out otherwise: write() it then.
   struct Bytes {
     std::unique_ptr<std::uint8_t, decltype(&std::free)> data{nullptr, &std::free};
     std::size_t size = 0;
   };
-  // Throws std::bad_alloc when there is no memory for it.
   Bytes take();
   std::string serialize();
 
@@ -52,13 +58,13 @@ class Reply {
   v1::Batch* start_batch(v1::Response::PayloadCase payload);
   // For a step whose Batch fields will take `fields` bytes (step_fields_bounds()): where its
   // `bytes` of observations go in the reply's buffer, or nullptr when the layout cannot be
-  // known before the step (set_observations() then has them copied when the reply is written).
+  // known before the step, or the observations are too few for a buffer of their own to pay
+  // (set_observations() then has them copied when the reply is written).
   std::uint8_t* place_observations(std::size_t bytes, SizeBounds fields);
   // The observations of that batch: `observations`, kept alive by `handle`.
   void set_observations(std::shared_ptr<const Handle> handle,
                         std::span<const std::uint8_t> observations);
 
-  std::size_t size();
   // The bytes size() counted; the observations are copied unless already in place.
   void write(std::uint8_t* out, bool observations_in_place) const;
   // Bytes before the observations, for a batch of `observations` bytes of them and `fields`
