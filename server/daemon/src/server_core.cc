@@ -29,9 +29,9 @@ namespace svc::daemon {
 namespace {
 
 // Below this many copies per thread, waking a worker costs more than it saves. A step of
-// 256 copies (~40 us of stepping and copying) split in four was 10-35 % slower a request than
-// on one thread in wire_bench (load 6-9): a worker that wakes late, or is preempted holding
-// its part, stalls the whole reply; 64 a part had it split.
+// 256 copies (~40 us of stepping and copying) split in four was slower than on one thread in
+// 4 of 5 interleaved runs, by up to 35 % (load 6-9): a worker that wakes late, or is
+// preempted holding its part, stalls the whole reply; 64 a part had it split.
 constexpr int kCopiesPerPart = 256;
 
 v1::Error::Code code_of(sim::Error::Kind kind) {
