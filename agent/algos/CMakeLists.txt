@@ -13,6 +13,7 @@ add_library(svc_agents STATIC
   src/svc_a2c_networks.cc
   src/svc_a2c.cc
   src/on_policy_actor_critic.cc
+  src/isolation_shaping.cc
   src/a2c.cc
   src/ppo.cc
   src/on_policy_rollout.cc

@@ -7,6 +7,7 @@
 #include "actor_critic_state.h"
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
+#include "svc/agent/isolation_shaping.h"
 #include "svc/nn/gradient.h"
 #include "svc/nn/softmax.h"
 
@@ -38,12 +39,15 @@ OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOption
       shaping_(o.parameters.integer("mask_walls", 1) != 0, prior),
       algorithm_(algorithm),
       lr_(o.parameters.number("lr", d.lr)),
+      isolation_shaping_(o.parameters.number("isolation_shaping", 0.0)),
       lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
       optimizer_(std::move(optimizer)) {
   const std::string name(algorithm);
   if (n_steps_ < 1) throw std::invalid_argument(name + ": n_steps must be at least 1");
   if (gae_lambda_ < 0 || gae_lambda_ > 1)
     throw std::invalid_argument(name + ": gae_lambda must be between 0 and 1");
+  if (isolation_shaping_ < 0)
+    throw std::invalid_argument(name + ": isolation_shaping must not be negative");
   optimizer_->set_learning_rate(lr_);
   nn::Rng init(o.seed ^ d.init_salt);
   // A small policy head starts the policy near uniform, as SB3's and CleanRL's orthogonal
@@ -83,8 +87,18 @@ void OnPolicyActorCritic::observe(const Transition& t) {
   kept(start);
   // acting_ holds act()'s inputs for t.observations: the trainer observes a step before it
   // acts on the next one.
-  rollout_.add(acting_, t, features_, policy_actions_, reward_scale_,
-               rollout_.steps() + 1 == n_steps_);
+  rollout_.add(acting_, isolation_shaping_ > 0 ? shaped(t) : t, features_, policy_actions_,
+               reward_scale_, rollout_.steps() + 1 == n_steps_);
+}
+
+Transition OnPolicyActorCritic::shaped(const Transition& t) {
+  shaped_rewards_.assign(t.rewards.begin(), t.rewards.end());
+  for (int i = 0; i < t.observations.count; ++i)
+    shaped_rewards_[static_cast<std::size_t>(i)] -= static_cast<float>(
+        isolation_shaping_ * lone_dirt_change(t.observations[i], features_, t.actions[i]));
+  Transition out = t;
+  out.rewards = shaped_rewards_;
+  return out;
 }
 
 void OnPolicyActorCritic::learn() {

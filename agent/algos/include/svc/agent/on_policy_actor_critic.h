@@ -9,6 +9,7 @@
 // Parameters read here (each algorithm gives its own defaults): n_steps, gamma, gae_lambda,
 // vf_coef, ent_coef, max_grad_norm, reward_scale, lr, lr_decay (1: linear to 0 over the
 // planned steps, as RL Zoo's "lin_" schedules and CleanRL's anneal_lr), mask_walls (1),
+// isolation_shaping (0; > 0: the weight of the lone-dirt potential, isolation_shaping.h),
 // hidden1, hidden2, coarse_hidden (the networks, spec_sizes.h), with_stop, frames, bumper,
 // onehot (the inputs, features.h).
 #pragma once
@@ -83,9 +84,13 @@ class OnPolicyActorCritic : public Learner {
   ActionShaping shaping_;
 
  private:
+  // The transition with its rewards shaped by the lone-dirt potential (isolation_shaping).
+  Transition shaped(const Transition& t);
+
   std::string_view algorithm_;
-  double lr_;
+  double lr_, isolation_shaping_;
   bool lr_decay_;
+  std::vector<float> shaped_rewards_;
   std::unique_ptr<nn::Optimizer> optimizer_;
   nn::SparseBatch acting_;  // act()'s input, reused from step to step
   BumperInput bumper_;
