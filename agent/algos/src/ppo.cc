@@ -85,17 +85,19 @@ void Ppo::update() {
     for (int m = 0; m < minibatches_ && !stop; ++m) {
       const std::size_t from = static_cast<std::size_t>(m) * n / minibatches_;
       const std::size_t to = static_cast<std::size_t>(m + 1) * n / minibatches_;
-      const double kl = train_minibatch(std::span<const int>(order_).subspan(from, to - from),
-                                        a.advantages, a.returns, values);
-      stop = target_kl_ > 0 && kl > 1.5 * target_kl_;
+      const RatioStats ratio = train_minibatch(
+          std::span<const int>(order_).subspan(from, to - from), a.advantages, a.returns, values);
+      if (epoch == 0 && m == 0) first_minibatch_ = ratio;
+      stop = target_kl_ > 0 && ratio.approx_kl > 1.5 * target_kl_;
     }
     if (stop) break;
   }
 }
 
-double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Scalar> advantages,
-                            std::span<const nn::Scalar> returns,
-                            std::span<const nn::Scalar> values) {
+Ppo::RatioStats Ppo::train_minibatch(std::span<const int> columns,
+                                     std::span<const nn::Scalar> advantages,
+                                     std::span<const nn::Scalar> returns,
+                                     std::span<const nn::Scalar> values) {
   const std::size_t m = columns.size();
   std::vector<std::uint8_t> actions(m);
   std::vector<nn::Scalar> old_log_probs(m), adv(m), ret(m), old_values(m);
@@ -125,7 +127,7 @@ double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Sc
   critic_.backward(value_loss.grad * static_cast<nn::Scalar>(vf_coef_), false);
 
   clip_and_step();
-  return surrogate.approx_kl;
+  return {surrogate.approx_kl, surrogate.clip_fraction};
 }
 
 }  // namespace svc::agent

@@ -122,3 +122,32 @@ TEST_CASE("Clipped value loss: value and gradient by hand and by finite differen
   REQUIRE_THROWS_AS(clipped_value_loss(x, std::span<const Scalar>(ov).first(9), tv, 0.3),
                     std::invalid_argument);
 }
+
+// Masked moves (logit -1e9, svc/agent/action_mask.h) in PPO's surrogate: the loss, the
+// ratio's statistics and the gradient are those of the policy over the moves left, and a
+// blocked move's logit gets no gradient (below 1e-30).
+TEST_CASE("Clipped surrogate with masked (-1e9) logits is the surrogate over the moves left") {
+  Rng rng(5);
+  const Matrix free = random_matrix(2, 6, rng, 2.0);  // moves 1 and 3 of five
+  Matrix masked = Matrix::Constant(5, 6, static_cast<Scalar>(-1e9));
+  masked.row(1) = free.row(0);
+  masked.row(3) = free.row(1);
+  const std::vector<std::uint8_t> masked_actions = {1, 3, 3, 1, 3, 1},
+                                  free_actions = {0, 1, 1, 0, 1, 0};
+  const Matrix log_p = log_softmax_columns(free);
+  const std::vector<double> log_ratio = {0.05, 0.5, -0.5, -0.1, 0.0, 0.3};
+  const std::vector<Scalar> adv = {1.5, 0.8, -1.2, 0.6, -0.9, -2.0};
+  std::vector<Scalar> old(6);
+  for (int j = 0; j < 6; ++j)
+    old[j] = static_cast<Scalar>(log_p(free_actions[j], j) - log_ratio[j]);
+  const auto m = clipped_surrogate(masked, masked_actions, old, adv, 0.2, 0.01);
+  const auto f = clipped_surrogate(free, free_actions, old, adv, 0.2, 0.01);
+  REQUIRE(std::isfinite(m.loss));
+  REQUIRE(m.loss == Approx(f.loss));
+  REQUIRE(m.clip_fraction == f.clip_fraction);
+  REQUIRE(m.approx_kl == Approx(f.approx_kl));
+  REQUIRE(m.entropy == Approx(f.entropy));
+  for (int a : {0, 2, 4}) REQUIRE(m.grad.row(a).cwiseAbs().maxCoeff() < 1e-30);
+  REQUIRE(m.grad.row(1).isApprox(f.grad.row(0), 1e-10));
+  REQUIRE(m.grad.row(3).isApprox(f.grad.row(1), 1e-10));
+}

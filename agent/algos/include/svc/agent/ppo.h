@@ -47,14 +47,24 @@ class Ppo : public OnPolicyActorCritic {
  public:
   explicit Ppo(AgentOptions& options);
 
+  // The probability ratio's statistics over the first minibatch of the last update. Before
+  // the first minibatch's step the weights are those that acted for every sample of a
+  // training's first rollout, so there the ratio is 1 - unless act() and the update shape the
+  // logits differently (a wall mask, the STOP action).
+  struct RatioStats {
+    double approx_kl = 0, clip_fraction = 0;
+  };
+  const RatioStats& first_minibatch() const { return first_minibatch_; }
+
  private:
   void update() override;
   nn::Matrix probabilities(const nn::Matrix& logits) override;
   void chose(std::span<const std::uint8_t> actions) override;
   void kept(bool rollout_start) override;
-  // One Adam step on the rollout's samples `columns`; returns the minibatch's approximate KL.
-  double train_minibatch(std::span<const int> columns, std::span<const nn::Scalar> advantages,
-                         std::span<const nn::Scalar> returns, std::span<const nn::Scalar> values);
+  // One Adam step on the rollout's samples `columns`; returns the ratio's statistics before it.
+  RatioStats train_minibatch(std::span<const int> columns, std::span<const nn::Scalar> advantages,
+                             std::span<const nn::Scalar> returns,
+                             std::span<const nn::Scalar> values);
 
   int epochs_, minibatches_;
   double clip_, vf_clip_, target_kl_;
@@ -64,6 +74,7 @@ class Ppo : public OnPolicyActorCritic {
   nn::Matrix acting_log_p_;
   std::vector<nn::Scalar> acting_log_probs_, log_probs_;
   std::vector<int> order_;  // the rollout's samples, shuffled for each epoch
+  RatioStats first_minibatch_;
 };
 
 }  // namespace svc::agent
