@@ -183,6 +183,30 @@ class CommandLines(unittest.TestCase):
         seeds = {value(argv, "--seed") for s, argv in commands.items() if s.startswith("eval")}
         self.assertEqual(len(seeds), 1)  # the same held-out maps for all
 
+    def test_no_compass_removes_the_compass_from_learners_and_agents(self):
+        with_compass = dry_run("--task", "full")
+        self.assertIn("eval compass", with_compass)
+        self.assertIn("compass_prior=3", values(with_compass["train a2c"], "--param"))
+        commands = dry_run("--task", "full", "--no-compass")
+        self.assertNotIn("eval compass", commands)
+        for name in ("reinforce", "svc-a2c", "a2c"):
+            runs = [argv for s, argv in commands.items()
+                    if s.startswith((f"train {name}", f"eval {name}"))]
+            self.assertTrue(runs)
+            for argv in runs:
+                sets, params = values(argv, "--set"), values(argv, "--param")
+                self.assertIn("observation=memory", sets)
+                self.assertIn("memory_compass=0", sets)
+                self.assertNotIn("memory_compass=1", sets)
+                self.assertFalse([p for p in params if p.startswith("compass_prior")], argv)
+        for args, message in ((["--no-compass"], "only the full task"),
+                              (["--task", "full", "--no-compass", "--agents", "compass,a2c"],
+                               "which --no-compass removes")):
+            r = subprocess.run(["/usr/bin/python3", SCRIPT, "--dry-run", *args],
+                               capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 2, r.stderr)
+            self.assertIn(message, r.stderr)
+
     def test_a_curriculum_runs_its_stages_in_order_each_from_the_last(self):
         commands = dry_run("--task", "full", "--agents", "a2c", "--curriculum",
                            "8x8:100,12x12:200,16x16:300")
