@@ -32,6 +32,12 @@ A2c::A2c(AgentOptions& o)
     throw std::invalid_argument(
         "a2c: compass_prior needs the memory observation's compass (--set observation=memory "
         "--set memory_compass=1)");
+  const auto ties = o.parameters.integer("compass_ties", 0);
+  if (ties < 0 || ties > 1)
+    throw std::invalid_argument(
+        "a2c: compass_ties is 0 (favour every equally good compass move) or 1 (the first in "
+        "action order)");
+  shaping_.favour_first_only(ties == 1);
 }
 
 void A2c::update() {

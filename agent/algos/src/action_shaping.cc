@@ -14,7 +14,7 @@ void ActionShaping::act(const Observations& observations, const FeatureSpec& fea
     acting_blocked_[k] = blocked_moves(observations[i], features);
     if (mask_walls_) mask_moves(logits, i, acting_blocked_[k]);
     if (prior_ > 0) {
-      acting_favoured_[k] = compass_actions(observations[i], features);
+      acting_favoured_[k] = favoured(observations[i], features);
       favour_actions(logits, i, acting_favoured_[k], prior_);
     }
   }
@@ -31,7 +31,13 @@ void ActionShaping::keep(bool rollout_start) {
 
 void ActionShaping::keep(std::span<const std::uint8_t> observation, const FeatureSpec& features) {
   blocked_.push_back(mask_walls_ ? blocked_moves(observation, features) : 0);
-  favoured_.push_back(prior_ > 0 ? compass_actions(observation, features) : 0);
+  favoured_.push_back(prior_ > 0 ? favoured(observation, features) : 0);
+}
+
+std::uint8_t ActionShaping::favoured(std::span<const std::uint8_t> observation,
+                                     const FeatureSpec& features) const {
+  const std::uint8_t all = compass_actions(observation, features);
+  return first_only_ ? static_cast<std::uint8_t>(all & -all) : all;
 }
 
 void ActionShaping::forget() {

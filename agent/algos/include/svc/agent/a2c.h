@@ -21,7 +21,10 @@
 // walls from their penalty alone), compass_prior 0 (> 0, with the memory observation's
 // compass: this is added to the logits of what following the compass would do, in acting
 // and in the update alike - residual policy learning over the compass agent, which the
-// policy starts close to and learns to depart from; action_mask.h), lr_decay 0.
+// policy starts close to and learns to depart from; action_mask.h), compass_ties 0 (which
+// equally good compass moves the prior favours: 0 all of them, as the compass agent's
+// tie_break 0 chooses among them at random; 1 the first in action order, as its tie_break 1),
+// lr_decay 0.
 #pragma once
 
 #include "svc/agent/on_policy_actor_critic.h"

@@ -23,6 +23,9 @@ class ActionShaping {
   // with a prior, the favoured actions; shapes column i of `logits` for copy i.
   void act(const Observations& observations, const FeatureSpec& features, nn::Matrix& logits);
   double prior() const { return prior_; }
+  // The prior favours only the first of several equally good compass actions in action order
+  // (what the compass agent's tie_break=1 plays) instead of all of them.
+  void favour_first_only(bool first) { first_only_ = first; }
   // Copy i's four neighbours are all walls (walled_in()), as act() saw them.
   bool walled(int copy) const { return acting_blocked_[static_cast<std::size_t>(copy)] == 0xF; }
 
@@ -37,8 +40,13 @@ class ActionShaping {
   void apply(nn::Matrix& logits, Eigen::Index column, std::size_t sample) const;
 
  private:
+  // compass_actions(), or its first action with favour_first_only().
+  std::uint8_t favoured(std::span<const std::uint8_t> observation,
+                        const FeatureSpec& features) const;
+
   bool mask_walls_;
   double prior_;
+  bool first_only_ = false;
   // Per copy of the last act(), and per sample of the rollout (0: nothing masked or favoured).
   std::vector<std::uint8_t> acting_blocked_, acting_favoured_, blocked_, favoured_;
 };
