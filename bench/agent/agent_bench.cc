@@ -3,8 +3,11 @@
 // random agent learns nothing: its rate is the server's and the wire's, the ceiling of every
 // learner, so each learner's line also gives its share of that ceiling at the same copies.
 // Prints one line per run, then one JSON object (the 16-copy figures as the headline).
+// a2c, ppo and reinforce train with the parameters scripts/compare_agents gives them (its
+// LEARNERS row: a2c's A2C_PARAMS, the defaults for reinforce and ppo), so the figures are
+// those of the trainings the comparison runs, not of lighter settings.
 //
-//   agent_bench [--seconds S] [--server PATH]
+//   agent_bench [--seconds S] [--server PATH] [--algos random,a2c,...]
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -16,21 +19,36 @@
 #include "run.h"
 #include "server_process.h"
 
+namespace {
+
+// scripts/compare_agents' A2C_PARAMS (the horizon task's a2c row): keep the two in step.
+void set_learners_row(const std::string& algo, svc::agent::Parameters& p) {
+  if (algo == "a2c")
+    for (const char* a : {"n_steps=16", "gae_lambda=0.95", "ent_coef=0.02", "lr_decay=1"})
+      p.set(a);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   double seconds = 5.0;
   std::string server = SVC_SERVER_BINARY;
+  std::string algos;  // empty: all of them
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--server")) server = argv[i + 1];
+    if (!std::strcmp(argv[i], "--algos")) algos = "," + std::string(argv[i + 1]) + ",";
   }
   svc::testing::ServerProcess process(server, {"--log-level", "warn"});
   std::map<std::string, double> json;
   for (const std::string algo : {"random", "a2c", "ppo", "reinforce", "svc-a2c"}) {
+    if (!algos.empty() && algos.find("," + algo + ",") == std::string::npos) continue;
     for (int envs : {1, 16, 64}) {
       svc::agent::RunOptions o;
       o.algo = algo;
       o.connect = {process.endpoint()};
       o.envs = envs;
+      set_learners_row(algo, o.parameters);
       o.config.set_height(12);
       o.config.set_width(12);
       o.config.set_max_steps(200);
