@@ -12,6 +12,7 @@ add_library(svc_agents STATIC
   src/replay_memory.cc
   src/svc_a2c_networks.cc
   src/svc_a2c.cc
+  src/side_thread.cc
   src/on_policy_actor_critic.cc
   src/isolation_shaping.cc
   src/a2c.cc
@@ -27,4 +28,5 @@ add_library(svc_agents STATIC
 )
 add_library(svc::agents ALIAS svc_agents)
 target_include_directories(svc_agents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(svc_agents PUBLIC svc_nn svc_client PRIVATE svc_planner svc_warnings)
+target_link_libraries(svc_agents PUBLIC svc_nn svc_client Threads::Threads PRIVATE svc_planner
+  svc_warnings)

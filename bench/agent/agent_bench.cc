@@ -24,8 +24,7 @@ namespace {
 // scripts/compare_agents' A2C_PARAMS (the horizon task's a2c row): keep the two in step.
 void set_learners_row(const std::string& algo, svc::agent::Parameters& p) {
   if (algo == "a2c")
-    for (const char* a : {"n_steps=16", "gae_lambda=0.95", "ent_coef=0.02", "lr_decay=1"})
-      p.set(a);
+    for (const char* a : {"n_steps=16", "gae_lambda=0.95", "ent_coef=0.02", "lr_decay=1"}) p.set(a);
 }
 
 }  // namespace

@@ -36,12 +36,20 @@ A2c::A2c(AgentOptions& o)
 
 void A2c::update() {
   const int n = rollout_.samples();
-  // The bootstrap values first: a forward pass keeps its input for backward(), so the
-  // training pass must be the critic's last before it.
-  const std::vector<nn::Scalar> next_values = rollout_.next_values(critic_);
-  actor_.zero_grad();
-  critic_.zero_grad();
-  const nn::Matrix values = critic_.forward(rollout_.states(), nn::Mode::kTrain);
+  clear_gradients();
+  std::vector<nn::Scalar> next_values;
+  nn::Matrix values, logits;
+  side_by_side(
+      [&] {
+        // The bootstrap values first: a forward pass keeps its input for backward(), so the
+        // training pass must be the critic's last before it.
+        next_values = rollout_.next_values(critic_);
+        values = critic_.forward(rollout_.states(), nn::Mode::kTrain);
+      },
+      [&] {
+        logits = actor_.forward(rollout_.states(), nn::Mode::kTrain);
+        for (int k = 0; k < n; ++k) shaping_.apply(logits, k, static_cast<std::size_t>(k));
+      });
   const Advantages a = estimate_advantages(
       rollout_.view(std::span<const nn::Scalar>(values.data(), static_cast<std::size_t>(n)),
                     next_values),
@@ -51,12 +59,15 @@ void A2c::update() {
   std::vector<nn::Scalar> advantages = a.advantages;
   for (int k = 0; k < n; ++k)
     if (rollout_.forced()[static_cast<std::size_t>(k)]) advantages[static_cast<std::size_t>(k)] = 0;
-  nn::Matrix logits = actor_.forward(rollout_.states(), nn::Mode::kTrain);
-  for (int k = 0; k < n; ++k) shaping_.apply(logits, k, static_cast<std::size_t>(k));
-  const auto pg = nn::policy_gradient(logits, rollout_.actions(), advantages, ent_coef_);
-  actor_.backward(pg.grad, false);
-  const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));
-  critic_.backward(vf.grad * static_cast<nn::Scalar>(vf_coef_), false);
+  side_by_side(
+      [&] {
+        const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));
+        critic_.backward(vf.grad * static_cast<nn::Scalar>(vf_coef_), false);
+      },
+      [&] {
+        const auto pg = nn::policy_gradient(logits, rollout_.actions(), advantages, ent_coef_);
+        actor_.backward(pg.grad, false);
+      });
   clip_and_step();
 }
 

@@ -1,6 +1,7 @@
 #include "svc/agent/on_policy_actor_critic.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -111,10 +112,36 @@ std::vector<nn::Parameter> OnPolicyActorCritic::parameters() {
   return actor_critic_parameters(actor_, critic_);
 }
 
+void OnPolicyActorCritic::clear_gradients() {
+  if (!gradients_zero_) {
+    actor_.zero_grad();
+    critic_.zero_grad();
+  }
+  gradients_zero_ = false;
+}
+
+void OnPolicyActorCritic::side_by_side(const std::function<void()>& critic,
+                                       const std::function<void()>& actor) {
+  side_.run(critic, actor);
+}
+
 void OnPolicyActorCritic::clip_and_step() {
   const auto params = parameters();
-  nn::clip_grad_norm(params, max_grad_norm_);
-  optimizer_->step(params);
+  const std::size_t split = actor_.parameters().size();
+  // clip_grad_norm()'s sum: each part's squares, added in the list's order.
+  std::vector<double> squares(params.size());
+  auto square = [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i)
+      squares[i] = static_cast<double>(params[i].grad->squaredNorm());
+  };
+  side_.run([&] { square(split, params.size()); }, [&] { square(0, split); });
+  double sq = 0.0;
+  for (const double s : squares) sq += s;
+  const nn::Scalar scale = nn::clip_scale(std::sqrt(sq), max_grad_norm_);
+  optimizer_->begin_step(params);
+  side_.run([&] { optimizer_->step_part(params, split, params.size(), scale); },
+            [&] { optimizer_->step_part(params, 0, split, scale); });
+  gradients_zero_ = true;
   ++updates_;
 }
 

@@ -112,20 +112,26 @@ double Ppo::train_minibatch(std::span<const int> columns, std::span<const nn::Sc
     if (rollout_.forced()[static_cast<std::size_t>(columns[j])]) adv[j] = 0;
 
   const nn::SparseBatch batch = rollout_.states().gather(columns);
-  actor_.zero_grad();
-  critic_.zero_grad();
-  nn::Matrix logits = actor_.forward(batch, nn::Mode::kTrain);
-  for (std::size_t j = 0; j < m; ++j)
-    shaping_.apply(logits, static_cast<Eigen::Index>(j), static_cast<std::size_t>(columns[j]));
-  const auto surrogate =
-      nn::clipped_surrogate(logits, actions, old_log_probs, adv, clip_, ent_coef_);
-  actor_.backward(surrogate.grad, false);
-  const auto value_loss =
-      nn::clipped_value_loss(critic_.forward(batch, nn::Mode::kTrain), old_values, ret, vf_clip_);
-  critic_.backward(value_loss.grad * static_cast<nn::Scalar>(vf_coef_), false);
-
+  clear_gradients();
+  double approx_kl = 0;
+  side_by_side(
+      [&] {
+        const auto value_loss = nn::clipped_value_loss(critic_.forward(batch, nn::Mode::kTrain),
+                                                       old_values, ret, vf_clip_);
+        critic_.backward(value_loss.grad * static_cast<nn::Scalar>(vf_coef_), false);
+      },
+      [&] {
+        nn::Matrix logits = actor_.forward(batch, nn::Mode::kTrain);
+        for (std::size_t j = 0; j < m; ++j)
+          shaping_.apply(logits, static_cast<Eigen::Index>(j),
+                         static_cast<std::size_t>(columns[j]));
+        const auto surrogate =
+            nn::clipped_surrogate(logits, actions, old_log_probs, adv, clip_, ent_coef_);
+        actor_.backward(surrogate.grad, false);
+        approx_kl = surrogate.approx_kl;
+      });
   clip_and_step();
-  return surrogate.approx_kl;
+  return approx_kl;
 }
 
 }  // namespace svc::agent

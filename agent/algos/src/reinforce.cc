@@ -153,8 +153,19 @@ void Reinforce::update() {
     pool_.returns.pop_back();
   }
 
-  value_.zero_grad();
-  const nn::Matrix v = value_.forward(states, nn::Mode::kTrain);
+  if (!gradients_zero_) {
+    value_.zero_grad();
+    policy_.zero_grad();
+  }
+  gradients_zero_ = false;
+  // The two networks are independent until delta, and again after it: their passes side by
+  // side (side_thread.h).
+  nn::Matrix v, logits;
+  side_.run([&] { v = value_.forward(states, nn::Mode::kTrain); },
+            [&] {
+              logits = policy_.forward(states, nn::Mode::kTrain);
+              for (int k = 0; k < n; ++k) shaping_.apply(logits, k, static_cast<std::size_t>(k));
+            });
   std::vector<nn::Scalar> delta(static_cast<std::size_t>(n));
   double mean = 0, sq = 0;
   for (int k = 0; k < n; ++k) {
@@ -169,17 +180,17 @@ void Reinforce::update() {
     const double sd = std::sqrt(std::max(sq / n - mean * mean, 0.0)) + 1e-8;
     for (auto& d : delta) d = static_cast<nn::Scalar>((d - mean) / sd);
   }
-  value_.backward(nn::mse(v, g).grad, false);
-  nn::clip_grad_norm(value_.parameters(), max_grad_norm_);
-  value_optimizer_.step(value_.parameters());
-
-  policy_.zero_grad();
-  nn::Matrix logits = policy_.forward(states, nn::Mode::kTrain);
-  for (int k = 0; k < n; ++k) shaping_.apply(logits, k, static_cast<std::size_t>(k));
-  const auto pg = nn::policy_gradient(logits, actions, delta, ent_coef_);
-  policy_.backward(pg.grad, false);
-  nn::clip_grad_norm(policy_.parameters(), max_grad_norm_);
-  policy_optimizer_.step(policy_.parameters());
+  side_.run(
+      [&] {
+        value_.backward(nn::mse(v, g).grad, false);
+        nn::clip_and_step(value_optimizer_, value_.parameters(), max_grad_norm_);
+      },
+      [&] {
+        const auto pg = nn::policy_gradient(logits, actions, delta, ent_coef_);
+        policy_.backward(pg.grad, false);
+        nn::clip_and_step(policy_optimizer_, policy_.parameters(), max_grad_norm_);
+      });
+  gradients_zero_ = true;
   ++updates_;
 }
 

@@ -16,6 +16,19 @@ double clip_grad_norm(const std::vector<Parameter>& params, double max_norm) {
   return norm;
 }
 
+Scalar clip_scale(double norm, double max_norm) {
+  return norm > max_norm && norm > 0.0 ? static_cast<Scalar>(max_norm / norm) : Scalar(1);
+}
+
+double clip_and_step(Optimizer& optimizer, const std::vector<Parameter>& params, double max_norm) {
+  double sq = 0.0;
+  for (const auto& p : params) sq += static_cast<double>(p.grad->squaredNorm());
+  const double norm = std::sqrt(sq);
+  optimizer.begin_step(params);
+  optimizer.step_part(params, 0, params.size(), clip_scale(norm, max_norm));
+  return norm;
+}
+
 void zero_grad(const std::vector<Parameter>& params) {
   for (const auto& p : params) p.grad->setZero();
 }

@@ -14,4 +14,9 @@ void Optimizer::restore(std::uint64_t steps, std::vector<Matrix> averages) {
   steps_ = steps;
 }
 
+void Optimizer::begin_step(const std::vector<Parameter>& params) {
+  make_averages(params);
+  ++steps_;
+}
+
 }  // namespace svc::nn

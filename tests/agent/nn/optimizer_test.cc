@@ -5,7 +5,9 @@
 
 #include "svc/nn/adam.h"
 #include "svc/nn/gradient.h"
+#include "svc/nn/init.h"
 #include "svc/nn/rmsprop.h"
+#include "svc/nn/rng.h"
 
 using namespace svc::nn;
 
@@ -79,4 +81,60 @@ TEST_CASE("Soft update moves the target by tau towards the source") {
   REQUIRE(t(1, 1) == Approx(1.5));
   Matrix wrong(3, 1);
   REQUIRE_THROWS_AS(soft_update({{"t", &t, &g}}, {{"s", &wrong, &g}}, 0.1), std::invalid_argument);
+}
+
+// The learners step with clip_and_step (one fused pass); their checkpoints must stay those of
+// clip_grad_norm() + step(), so the two must agree bit for bit, over blocks and their ends.
+template <class Opt, class Options>
+void fused_step_matches(const Options& options, double max_norm) {
+  Opt a(options), b(options);
+  Rng rng(7);
+  const int sizes[][2] = {{37, 41}, {1024, 1}, {3, 1}, {1, 1}};
+  std::vector<Matrix> xa, ga, xb, gb;
+  for (const auto& s : sizes) {
+    xa.push_back(Matrix::Zero(s[0], s[1]));
+    initialize(xa.back(), Init::kHeNormal, rng);
+    xb.push_back(xa.back());
+    ga.push_back(Matrix::Zero(s[0], s[1]));
+    gb.push_back(Matrix::Zero(s[0], s[1]));
+  }
+  std::vector<Parameter> pa, pb;
+  for (std::size_t i = 0; i < xa.size(); ++i) {
+    pa.push_back({"p", &xa[i], &ga[i]});
+    pb.push_back({"p", &xb[i], &gb[i]});
+  }
+  for (int step = 0; step < 5; ++step) {
+    for (std::size_t i = 0; i < xa.size(); ++i) {
+      initialize(ga[i], Init::kHeNormal, rng);
+      ga[i] *= static_cast<Scalar>(step + 1);
+      gb[i] = ga[i];
+    }
+    const double norm = clip_grad_norm(pa, max_norm);
+    a.step(pa);
+    REQUIRE(clip_and_step(b, pb, max_norm) == norm);
+    for (std::size_t i = 0; i < xa.size(); ++i) {
+      REQUIRE(xb[i] == xa[i]);
+      REQUIRE(gb[i].isZero(0));
+    }
+  }
+  REQUIRE(b.steps() == a.steps());
+  const auto ma = a.averages(), mb = b.averages();
+  REQUIRE(ma.size() == mb.size());
+  for (std::size_t i = 0; i < ma.size(); ++i) REQUIRE(mb[i] == ma[i]);
+}
+
+TEST_CASE(
+    "clip_and_step takes clip_grad_norm() and step()'s step bit for bit, zeroing the gradients") {
+  SECTION("RMSprop, clipped") {
+    fused_step_matches<RmsProp>(RmsPropOptions{}, 0.5);
+  }
+  SECTION("RMSprop, not clipped") {
+    fused_step_matches<RmsProp>(RmsPropOptions{}, 1e9);
+  }
+  SECTION("Adam, clipped") {
+    fused_step_matches<Adam>(AdamOptions{}, 0.5);
+  }
+  SECTION("Adam, not clipped") {
+    fused_step_matches<Adam>(AdamOptions{}, 1e9);
+  }
 }

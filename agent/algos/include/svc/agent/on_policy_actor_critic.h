@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string_view>
@@ -27,6 +28,7 @@
 #include "svc/agent/learner.h"
 #include "svc/agent/on_policy_rollout.h"
 #include "svc/agent/registry.h"
+#include "svc/agent/side_thread.h"
 #include "svc/nn/optimizer.h"
 #include "svc/nn/rng.h"
 #include "svc/nn/sequential.h"
@@ -71,8 +73,15 @@ class OnPolicyActorCritic : public Learner {
   virtual void kept(bool /*rollout_start*/) {}
 
   std::vector<nn::Parameter> parameters();  // the optimiser's list: actor's, then critic's
+  // Before an update's backward passes: zeroes the gradients unless clip_and_step() left
+  // them so (it does, in the same pass as the step).
+  void clear_gradients();
+  // Runs `critic` on the side thread and `actor` on this one (side_thread.h): the two
+  // networks' passes of an update, which must not touch the other network.
+  void side_by_side(const std::function<void()>& critic, const std::function<void()>& actor);
   // The step of the optimiser over parameters() with the global norm of their gradients
-  // clipped to max_grad_norm, and one more update counted.
+  // clipped to max_grad_norm, and one more update counted; the actor's part and the
+  // critic's side by side, with the same results as one pass over the list.
   void clip_and_step();
 
   int n_steps_, policy_actions_ = 4;
@@ -94,6 +103,8 @@ class OnPolicyActorCritic : public Learner {
   std::unique_ptr<nn::Optimizer> optimizer_;
   nn::SparseBatch acting_;  // act()'s input, reused from step to step
   BumperInput bumper_;
+  bool gradients_zero_ = false;
+  SideThread side_;
 };
 
 }  // namespace svc::agent

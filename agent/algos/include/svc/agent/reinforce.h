@@ -29,6 +29,7 @@
 #include "svc/agent/features.h"
 #include "svc/agent/learner.h"
 #include "svc/agent/registry.h"
+#include "svc/agent/side_thread.h"
 #include "svc/nn/adam.h"
 #include "svc/nn/rng.h"
 #include "svc/nn/sequential.h"
@@ -75,6 +76,9 @@ class Reinforce : public Learner {
   std::size_t observation_size_;
   nn::SparseBatch acting_, one_;
   ActionShaping shaping_;  // mask_walls, when acting and per sample of a mini-batch
+
+  bool gradients_zero_ = false;  // nn::clip_and_step() leaves them so
+  SideThread side_;              // the baseline's passes beside the policy's
 
   std::vector<Pending> pending_;
   // Samples with final returns, waiting for a mini-batch: observations, actions, returns.

@@ -16,6 +16,8 @@ class Adam : public Optimizer {
  public:
   explicit Adam(AdamOptions options = {}) : options_(options) {}
   void step(const std::vector<Parameter>& params) override;
+  void step_part(const std::vector<Parameter>& params, std::size_t first, std::size_t last,
+                 Scalar grad_scale) override;
   void set_learning_rate(double lr) override { options_.learning_rate = lr; }
   std::string_view kind() const override { return "adam"; }
   int averages_per_parameter() const override { return 2; }
@@ -23,6 +25,7 @@ class Adam : public Optimizer {
 
  protected:
   void set_averages(std::vector<Matrix> averages) override;
+  void make_averages(const std::vector<Parameter>& params) override;
 
  private:
   AdamOptions options_;

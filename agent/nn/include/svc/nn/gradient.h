@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "svc/nn/layer.h"
+#include "svc/nn/optimizer.h"
 
 namespace svc::nn {
 
@@ -12,6 +13,15 @@ namespace svc::nn {
 double clip_grad_norm(const std::vector<Parameter>& params, double max_norm);
 
 void zero_grad(const std::vector<Parameter>& params);
+
+// The factor clip_grad_norm() scales the gradients by for a global norm `norm`: 1 unless it
+// exceeds max_norm.
+Scalar clip_scale(double norm, double max_norm);
+
+// clip_grad_norm(), then optimizer.step(), then zero_grad(): the same new values bit for bit,
+// in two passes over the gradients instead of four (Optimizer::step_part). Returns the norm
+// before clipping.
+double clip_and_step(Optimizer& optimizer, const std::vector<Parameter>& params, double max_norm);
 
 // target <- tau * source + (1 - tau) * target, parameter by parameter (Polyak averaging).
 // Throws std::invalid_argument if the two lists differ in count or shape.

@@ -2,6 +2,7 @@
 // the first step, in the order of the parameter list, which must stay the same afterwards.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 #include <vector>
@@ -15,6 +16,16 @@ class Optimizer {
   virtual ~Optimizer() = default;
   virtual void step(const std::vector<Parameter>& params) = 0;
   virtual void set_learning_rate(double lr) = 0;
+
+  // The same step as multiplying every gradient by `grad_scale` (a global-norm clip's factor;
+  // 1 leaves them) and then step(), bit for bit, but in one pass over each parameter that
+  // also zeroes its gradient for the next backward pass: a third less memory traffic than
+  // scaling, stepping and zeroing apart. In parts, so that disjoint parts of the list can be
+  // stepped from different threads: begin_step(params) once, then step_part() on ranges
+  // [first, last) of the same list that together cover it.
+  void begin_step(const std::vector<Parameter>& params);
+  virtual void step_part(const std::vector<Parameter>& params, std::size_t first, std::size_t last,
+                         Scalar grad_scale) = 0;
   std::uint64_t steps() const { return steps_; }
 
   // The state a checkpoint keeps, so that a restored optimiser takes exactly the step the
@@ -30,6 +41,8 @@ class Optimizer {
 
  protected:
   virtual void set_averages(std::vector<Matrix> averages) = 0;
+  // Makes the running averages (zero) for `params` unless they exist: the first step's.
+  virtual void make_averages(const std::vector<Parameter>& params) = 0;
   std::uint64_t steps_ = 0;
 };
 

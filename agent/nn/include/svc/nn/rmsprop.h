@@ -18,6 +18,8 @@ class RmsProp : public Optimizer {
  public:
   explicit RmsProp(RmsPropOptions options = {}) : options_(options) {}
   void step(const std::vector<Parameter>& params) override;
+  void step_part(const std::vector<Parameter>& params, std::size_t first, std::size_t last,
+                 Scalar grad_scale) override;
   void set_learning_rate(double lr) override { options_.learning_rate = lr; }
   std::string_view kind() const override { return "rmsprop"; }
   int averages_per_parameter() const override { return 1; }
@@ -25,6 +27,7 @@ class RmsProp : public Optimizer {
 
  protected:
   void set_averages(std::vector<Matrix> averages) override { v_ = std::move(averages); }
+  void make_averages(const std::vector<Parameter>& params) override;
 
  private:
   RmsPropOptions options_;
