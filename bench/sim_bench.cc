@@ -2,9 +2,14 @@
 // observation computed every step, reset time, and vector-env steps/s; then the same single-env
 // figures with the memory observation (issue 10), for a random walk and for straight runs,
 // which see new cells more often. Random moves in `collision: bump` mode, so a random walk is
-// not ended by its first wall.
+// not ended by its first wall. Single-env figures copy the observation out after every step,
+// as a server does into its reply: a simulator that put work off until the observation is read
+// would be measured with that work done. Beside each single-env rate, the same per second of
+// this process's CPU time: on a shared machine the wall clock counts the other jobs' turns.
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -129,22 +134,29 @@ SingleEnvFigures measure_single(const svc::sim::Config& config,
   const std::size_t mask = moves.size() - 1;
   svc::sim::Env env(config, 1);
   env.reset();
-  std::uint64_t resets = 0;
+  std::vector<std::uint8_t> reply(env.observation_size());
+  std::uint64_t resets = 0, read = 0;
+  const std::clock_t cpu0 = std::clock();
   auto t0 = Clock::now();
   for (std::uint64_t i = 0; i < steps; ++i) {
     const auto out = env.step(moves[i & mask]);
+    std::memcpy(reply.data(), env.observation().data(), reply.size());
+    read += reply[i % reply.size()];
     if (out.terminated || out.truncated) {
       env.reset();
       ++resets;
     }
   }
   const double step_s = seconds_since(t0);
-  sink = sink + env.observation()[0];
+  const double cpu_s = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  sink = sink + read;
   SingleEnvFigures f;
   f.steps_per_s = steps / step_s;
-  std::printf("%s: %llu steps (%llu resets) in %.3f s = %.2f M steps/s (obs %zu bytes)\n", label,
-              static_cast<unsigned long long>(steps), static_cast<unsigned long long>(resets),
-              step_s, f.steps_per_s / 1e6, env.observation_size());
+  std::printf(
+      "%s: %llu steps (%llu resets) in %.3f s = %.2f M steps/s (obs %zu bytes; %.2f M per CPU "
+      "second)\n",
+      label, static_cast<unsigned long long>(steps), static_cast<unsigned long long>(resets),
+      step_s, f.steps_per_s / 1e6, env.observation_size(), steps / cpu_s / 1e6);
 
   t0 = Clock::now();
   for (int i = 0; i < n_resets; ++i) env.reset();

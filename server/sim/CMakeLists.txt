@@ -13,6 +13,7 @@ add_library(svc_sim STATIC
   src/sensor.cc
   src/explored_map.cc
   src/block_grid.cc
+  src/distance_field.cc
   src/compass.cc
   src/memory_observation.cc
   src/env.cc

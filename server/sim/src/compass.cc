@@ -1,73 +1,91 @@
 #include "svc/sim/compass.h"
 
-#include <limits>
-
 namespace svc::sim {
+namespace {
 
-void Compass::update(const ExploredMap& map) {
-  bearings_ = {};
-  bool want[kNumTargets] = {map.reachable_dirt() > 0, map.frontier() > 0};
-  // Around heavy dirt if possible (entering it costs), through it if that is the only way.
-  search(map, want, false);
-  search(map, want, true);
+using Role = DistanceField::Role;
+
+// The roles of UNKNOWN, WALL, HEAVY_DIRT, DIRT, CLEAN, VISITED (Known's order) for one target:
+// known dirt or unknown cells, with heavy dirt blocked or passable.
+DistanceField::Roles roles(Compass::Target target, bool through_heavy) {
+  const Role heavy = through_heavy ? Role::kPassable : Role::kBlocked;
+  if (target == Compass::kDirt)
+    return {Role::kBlocked, Role::kBlocked, heavy, Role::kTarget, Role::kPassable, Role::kPassable};
+  return {Role::kTarget, Role::kBlocked, heavy, Role::kPassable, Role::kPassable, Role::kPassable};
+}
+static_assert(static_cast<int>(Known::kUnknown) == 0 && static_cast<int>(Known::kWall) == 1 &&
+                  static_cast<int>(Known::kHeavyDirt) == 2 && static_cast<int>(Known::kDirt) == 3 &&
+                  static_cast<int>(Known::kClean) == 4 && static_cast<int>(Known::kVisited) == 5,
+              "roles() lists the Known kinds in this order");
+
+}  // namespace
+
+Compass::Compass()
+    : around_{DistanceField(roles(kDirt, false)), DistanceField(roles(kFrontier, false))},
+      through_{DistanceField(roles(kDirt, true)), DistanceField(roles(kFrontier, true))} {}
+
+void Compass::reset(const ExploredMap& map) {
+  for (int t = 0; t < kNumTargets; ++t) {
+    around_[t].reset(map.padded_kinds().size(), map.stride());
+    around_[t].update(map.padded_kinds(), map.changes());
+    through_built_[t] = false;
+  }
+  aim(map);
 }
 
-void Compass::search(const ExploredMap& map, bool want[kNumTargets], bool through_heavy) {
-  if (!want[kDirt] && !want[kFrontier]) return;
-
-  const std::span<const Known> kinds = map.padded_kinds();
-  if (stamp_.size() != kinds.size() || search_ == std::numeric_limits<std::uint32_t>::max()) {
-    stamp_.assign(kinds.size(), 0);
-    distance_.assign(kinds.size(), 0);
-    first_moves_.assign(kinds.size(), 0);
-    search_ = 0;
+void Compass::update(const ExploredMap& map) {
+  const auto changes = map.changes();
+  // Nothing changed and the robot stayed (a bump, STOP): the bearings stand.
+  if (changes.empty() && map.robot_index() == robot_) return;
+  for (int t = 0; t < kNumTargets; ++t) {
+    around_[t].update(map.padded_kinds(), changes);
+    if (through_built_[t]) through_[t].defer(changes);
   }
-  const std::uint32_t search = ++search_;
-  const std::ptrdiff_t stride = map.stride();
-  const std::array<std::ptrdiff_t, 4> offset = {-stride, -1, 1, stride};  // UP LEFT RIGHT DOWN
+  aim(map);
+}
 
-  const std::size_t start = map.robot_index();
-  stamp_[start] = search;
-  distance_[start] = 0;
-  queue_.assign(1, static_cast<std::uint32_t>(start));
-  // Level by level: a cell's first moves are complete once the level before it is done, and
-  // a target's bearing is the union over all its shortest paths.
-  std::size_t level_begin = 0;
-  for (std::uint32_t distance = 1; level_begin < queue_.size(); ++distance) {
-    const std::size_t level_end = queue_.size();
-    std::uint8_t found[kNumTargets] = {0, 0};
-    for (std::size_t q = level_begin; q < level_end; ++q) {
-      const std::size_t i = queue_[q];
-      for (int m = 0; m < 4; ++m) {
-        const std::size_t n = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + offset[m]);
-        const std::uint8_t moves = i == start ? std::uint8_t(1u << m) : first_moves_[i];
-        const Known kind = kinds[n];
-        if (kind == Known::kUnknown) {
-          found[kFrontier] |= moves;
-          continue;
-        }
-        if (kind == Known::kWall || (kind == Known::kHeavyDirt && !through_heavy)) continue;
-        if (stamp_[n] != search) {
-          stamp_[n] = search;
-          distance_[n] = distance;
-          first_moves_[n] = moves;
-          queue_.push_back(static_cast<std::uint32_t>(n));
-        } else if (distance_[n] == distance) {
-          first_moves_[n] |= moves;  // another shortest way in
-        } else {
-          continue;
-        }
-        if (kind == Known::kDirt) found[kDirt] |= moves;
-      }
-    }
-    for (int t = 0; t < kNumTargets; ++t) {
-      if (want[t] && found[t]) {
-        bearings_[t] = {found[t], distance};
-        want[t] = false;
-      }
-    }
-    if (!want[kDirt] && !want[kFrontier]) return;
-    level_begin = level_end;
+void Compass::build_through(const ExploredMap& map, int t) {
+  // From an unknown map, every known cell a change.
+  const std::span<const Known> kinds = map.padded_kinds();
+  known_.clear();
+  for (std::size_t i = 0; i < kinds.size(); ++i)
+    if (kinds[i] != Known::kUnknown)
+      known_.push_back({static_cast<std::uint32_t>(i), Known::kUnknown, kinds[i]});
+  through_[t].reset(kinds.size(), map.stride());
+  through_[t].update(kinds, known_);
+  through_built_[t] = true;
+}
+
+void Compass::aim(const ExploredMap& map) {
+  robot_ = map.robot_index();
+  const std::span<const Known> kinds = map.padded_kinds();
+  const std::ptrdiff_t stride = map.stride();
+  const std::size_t up = robot_ - stride, left = robot_ - 1, right = robot_ + 1,
+                    down = robot_ + stride;
+  // The moves into known cells one move nearer than the robot's (at d - 1: a target or
+  // passable), bit a for action a, without a branch per move: which they are is anyone's
+  // guess from one step to the next.
+  auto bearing = [&](const DistanceField& field) -> Bearing {
+    // The robot's cell reads VISITED, never a target: its distance is 1 or more, or none.
+    const std::uint32_t d = field.distance(robot_);
+    if (d == DistanceField::kNone || d == 0) return {};
+    auto nearer = [&](std::size_t n) {
+      return unsigned(field.at(n, d - 1) & (kinds[n] != Known::kUnknown));
+    };
+    return {static_cast<std::uint8_t>(nearer(up) | nearer(left) << 1 | nearer(right) << 2 |
+                                      nearer(down) << 3),
+            d};
+  };
+  for (int t = 0; t < kNumTargets; ++t) {
+    bearings_[t] = bearing(around_[t]);
+    if (bearings_[t].distance) continue;
+    // No way around heavy dirt: through it, with that field brought up to date (or built,
+    // the first time in the episode it is asked).
+    if (through_built_[t])
+      through_[t].catch_up(kinds);
+    else
+      build_through(map, t);
+    bearings_[t] = bearing(through_[t]);
   }
 }
 

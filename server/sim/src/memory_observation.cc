@@ -30,12 +30,14 @@ void MemoryObservation::reset(const World& world, std::uint8_t* obs) {
     scale *= 3;
   }
   explored_.reset(world);
+  if (with_compass_) compass_.reset(explored_);
   apply_changes();
   write(world, obs, true);
 }
 
 void MemoryObservation::push(const World& world, std::uint8_t* obs) {
   explored_.update(world);
+  if (with_compass_) compass_.update(explored_);
   apply_changes();
   write(world, obs, false);
 }
@@ -78,17 +80,18 @@ void MemoryObservation::write(const World& world, std::uint8_t* obs, bool everyt
   written_frontier_ = frontier;
   if (!with_compass_) return;
 
-  // The map changes only where the robot goes: after a bump or STOP the bearings stand.
-  const std::size_t robot_index = explored_.robot_index();
-  if (!everything && robot_index == compass_robot_ && changes_.empty()) return;
-  compass_robot_ = robot_index;
-  compass_.update(explored_);
   std::uint8_t* out = summaries + 2 * plane;
-  for (int t = 0; t < Compass::kNumTargets; ++t) {
+  for (int t = 0; t < Compass::kNumTargets; ++t, out += 5 * plane) {
+    // Walking towards a target changes its distance at every step, its moves seldom.
     const Compass::Bearing& b = compass_.bearing(static_cast<Compass::Target>(t));
-    for (int a = 0; a < 4; ++a, out += plane) std::memset(out, (b.moves >> a) & 1 ? 255 : 0, plane);
-    std::memset(out, saturate(b.distance), plane);
-    out += plane;
+    Compass::Bearing& written = written_bearings_[t];
+    const unsigned changed = everything ? 0xFu : unsigned(b.moves ^ written.moves);
+    for (int a = 0; a < 4; ++a)
+      if ((changed >> a) & 1) std::memset(out + a * plane, (b.moves >> a) & 1 ? 255 : 0, plane);
+    const std::uint8_t distance = saturate(b.distance);
+    if (everything || distance != saturate(written.distance))
+      std::memset(out + 4 * plane, distance, plane);
+    written = b;
   }
 }
 

@@ -12,6 +12,8 @@ add_executable(sim_tests
   explored_map_test.cc
   block_grid_test.cc
   memory_observation_test.cc
+  distance_field_test.cc
+  compass_test.cc
 )
 target_link_libraries(sim_tests PRIVATE svc_sim svc_warnings Catch2::Catch2WithMain)
 target_compile_definitions(sim_tests PRIVATE SVC_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -9,12 +9,19 @@
 // ExploredMap counts them reachable. Distances are in moves; a path to a frontier cell ends
 // with the move into it, which the robot will have seen before it gets there (an unknown cell
 // is always outside the window).
+//
+// Distance fields (distance_field.h) keep every cell's distance to each target around heavy
+// dirt as the map changes: a step costs the few cells whose distances it changes, and the
+// bearings are read off the robot's four neighbours. The fields through heavy dirt are read
+// only when a target cannot be reached around it, so they are built the first time an
+// episode needs one, and from then on catch up with the map only when read.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "svc/sim/distance_field.h"
 #include "svc/sim/explored_map.h"
 
 namespace svc::sim {
@@ -27,24 +34,29 @@ class Compass {
   struct Bearing {
     std::uint8_t moves = 0;      // bit a: action a (0..3) starts a shortest path
     std::uint32_t distance = 0;  // moves to the nearest target; 0 when there is none
+    bool operator==(const Bearing&) const = default;
   };
 
-  // Searches breadth first from the robot, stopping as soon as both nearest targets are
-  // known (or proved absent: the map's counts say when there is none to find).
+  Compass();
+  // After `map.reset()`: the fields of its first window (the changes it recorded).
+  void reset(const ExploredMap& map);
+  // After `map.update()`, before its changes are cleared: each batch of changes exactly once.
   void update(const ExploredMap& map);
   const Bearing& bearing(Target t) const { return bearings_[t]; }
 
  private:
-  // One breadth-first search for the targets still wanted; found ones are no longer wanted.
-  void search(const ExploredMap& map, bool want[kNumTargets], bool through_heavy);
+  // The bearings from the robot's cell, off the fields.
+  void aim(const ExploredMap& map);
+  // The field through heavy dirt for target t, searched over the whole map.
+  void build_through(const ExploredMap& map, int t);
 
+  // Per target: around heavy dirt, and through it (built the first time an episode needs it,
+  // then behind the map until read again).
+  std::array<DistanceField, kNumTargets> around_, through_;
+  std::array<bool, kNumTargets> through_built_{};
+  std::vector<ExploredMap::Change> known_;  // build_through()'s
   std::array<Bearing, kNumTargets> bearings_{};
-  // Per padded cell: the search that reached it (to avoid clearing), at what distance, and
-  // the first moves of the shortest paths to it.
-  std::vector<std::uint32_t> stamp_, distance_;
-  std::vector<std::uint8_t> first_moves_;
-  std::vector<std::uint32_t> queue_;
-  std::uint32_t search_ = 0;
+  std::size_t robot_ = 0;  // where the bearings were taken
 };
 
 }  // namespace svc::sim

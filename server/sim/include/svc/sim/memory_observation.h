@@ -12,6 +12,7 @@
 // Everything is kept incrementally, so a step costs the few cells it changes plus the crops.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -55,7 +56,7 @@ class MemoryObservation {
   // What the buffer holds: each level's crop origin and the two summaries' values.
   std::vector<BlockGrid::Origin> written_origin_;
   std::uint8_t written_dirt_ = 0, written_frontier_ = 0;
-  std::size_t compass_robot_ = 0;  // where the robot was when the compass last looked
+  std::array<Compass::Bearing, Compass::kNumTargets> written_bearings_{};
 };
 
 }  // namespace svc::sim
