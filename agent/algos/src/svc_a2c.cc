@@ -57,7 +57,9 @@ SvcA2c::SvcA2c(AgentOptions& o)
       input_centre_(o.parameters.number("input_centre", 0.5)),
       rng_(o.seed),
       features_(input_features(o)),
-      sparse_(features_.encoding == Encoding::kCellOneHot && arch_.dropout == 0),
+      // The one-hot and memory encodings are mostly zeros: without dropout, whose layer
+      // comes first and needs a dense input, the first layer adds one weight column per entry.
+      sparse_(features_.encoding != Encoding::kGray && arch_.dropout == 0),
       actor_(make_svc_a2c_actor(arch_, rng_, o.seed + 1)),
       target_actor_(make_svc_a2c_actor(arch_, rng_, o.seed + 11)),
       critic_(arch_, rng_, o.seed + 21),
