@@ -2,31 +2,127 @@
 // with 1, 16 and 64 copies, against a svc-server it starts on a free loopback port. The
 // random agent learns nothing: its rate is the server's and the wire's, the ceiling of every
 // learner, so each learner's line also gives its share of that ceiling at the same copies.
+// Then every agent at 16 copies on the tasks of scripts/compare_agents, each learner with its
+// LEARNERS row there (the parameters the comparison trains it with): the horizon task's
+// 100x100 maps, and the full task's observation (memory, one level, compass, STOP) on the
+// 16x16 maps of its curriculum's first stage and the 100x100 maps of its last.
 // Prints one line per run, then one JSON object (the 16-copy figures as the headline).
 //
-//   agent_bench [--seconds S] [--server PATH]
+//   agent_bench [--seconds S] [--server PATH] [--only NAME]...
+//
+// --only (repeatable) runs just the lines whose label (the algorithm, or algorithm-task)
+// starts with one of the NAMEs.
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "json_line.h"
 #include "run.h"
 #include "server_process.h"
 
+namespace {
+
+bool selected(const std::vector<std::string>& only, const std::string& label) {
+  return only.empty() || std::any_of(only.begin(), only.end(), [&](const std::string& name) {
+           return label.rfind(name, 0) == 0;
+         });
+}
+
+std::string json_key(std::string label) {
+  for (auto& c : label)
+    if (c == '-') c = '_';
+  return label;
+}
+
+// A task of scripts/compare_agents on maps of one size.
+struct Task {
+  std::string name;
+  int side;
+  bool full;  // the full task (memory observation, STOP, SPEC's episode), else the horizon task
+};
+
+// scripts/compare_agents' settings of `task` (TASKS, FULL_SETS) and `algo`'s LEARNERS row
+// there (ppo has none: its defaults). Kept by hand: a change there belongs here too.
+void set_task(const Task& task, const std::string& algo, svc::agent::RunOptions& o) {
+  o.config.set_height(task.side);
+  o.config.set_width(task.side);
+  auto& p = o.parameters;
+  const std::vector<std::string> svc_a2c = {"dropout=0", "actor_lr=3e-4", "replay_ratio=0.5"};
+  std::vector<std::string> row;
+  if (!task.full) {
+    o.config.set_max_steps(1000);
+    o.config.set_collision(svc::v1::COLLISION_BUMP);
+    if (algo == "a2c") row = {"n_steps=16", "gae_lambda=0.95", "ent_coef=0.02", "lr_decay=1"};
+    if (algo == "svc-a2c") row = svc_a2c;
+  } else {
+    o.config.set_observation(svc::v1::OBSERVATION_MODE_MEMORY);
+    o.config.set_memory_levels(1);
+    o.config.set_memory_compass(1);
+    if (algo != "random") row = {"with_stop=1"};
+    if (algo == "a2c")
+      row.insert(row.end(), {"n_steps=16", "gae_lambda=0.95", "ent_coef=0.001", "lr_decay=1",
+                             "compass_prior=3"});
+    if (algo == "svc-a2c") row.insert(row.end(), svc_a2c.begin(), svc_a2c.end());
+  }
+  for (const auto& assignment : row) p.set(assignment);
+}
+
+// Every agent at 16 copies on the comparison's tasks; each learner's share of the random
+// walk's rate on the same task.
+void run_tasks(const std::string& endpoint, double seconds, const std::vector<std::string>& only,
+               std::map<std::string, double>& json) {
+  const Task tasks[] = {{"horizon100", 100, false}, {"full16", 16, true}, {"full100", 100, true}};
+  constexpr int kEnvs = 16;
+  for (const Task& task : tasks) {
+    double random_rate = 0;
+    for (const std::string algo : {"random", "a2c", "ppo", "reinforce", "svc-a2c"}) {
+      const std::string label = algo + "-" + task.name;
+      if (!selected(only, label)) continue;
+      svc::agent::RunOptions o;
+      o.algo = algo;
+      o.connect = {endpoint};
+      o.envs = kEnvs;
+      o.report_every_s = 1e9;
+      set_task(task, algo, o);
+      o.steps = 2000;
+      std::ostringstream sink;
+      const double rate = std::max(100.0, svc::agent::run_train(o, sink).steps_per_s);
+      o.steps = static_cast<std::uint64_t>(rate * seconds);
+      const auto p = svc::agent::run_train(o, sink);
+      if (algo == "random") random_rate = p.steps_per_s;
+      char share[48] = "";
+      if (algo != "random" && random_rate > 0)
+        std::snprintf(share, sizeof share, "  %.2fx random", p.steps_per_s / random_rate);
+      std::printf("%-20s envs %2d: %10.0f env steps/s  %8.1f updates/s  (%llu steps in %.1f s)%s\n",
+                  label.c_str(), kEnvs, p.steps_per_s, p.updates_per_s,
+                  static_cast<unsigned long long>(p.steps), p.seconds, share);
+      std::fflush(stdout);
+      json[json_key(label) + "_train_steps_per_s_envs16"] = p.steps_per_s;
+      json[json_key(label) + "_updates_per_s_envs16"] = p.updates_per_s;
+    }
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   double seconds = 5.0;
   std::string server = SVC_SERVER_BINARY;
+  std::vector<std::string> only;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--server")) server = argv[i + 1];
+    if (!std::strcmp(argv[i], "--only")) only.push_back(argv[i + 1]);
   }
   svc::testing::ServerProcess process(server, {"--log-level", "warn"});
   std::map<std::string, double> json;
   for (const std::string algo : {"random", "a2c", "ppo", "reinforce", "svc-a2c"}) {
     for (int envs : {1, 16, 64}) {
+      if (!selected(only, algo)) continue;
       svc::agent::RunOptions o;
       o.algo = algo;
       o.connect = {process.endpoint()};
@@ -58,6 +154,7 @@ int main(int argc, char** argv) {
       if (envs == 16) json[key + "_train_steps_per_s"] = p.steps_per_s;
     }
   }
+  run_tasks(process.endpoint(), seconds, only, json);
   svc::bench::print_json_line(json);
   return 0;
 }
