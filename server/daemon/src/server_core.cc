@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "svc/daemon/batch_encoder.h"
+#include "svc/daemon/batch_wire.h"
 #include "svc/daemon/env_config.h"
 #include "svc/daemon/map_size_guard.h"
 #include "svc/daemon/request_cost.h"
@@ -27,8 +28,11 @@
 namespace svc::daemon {
 namespace {
 
-// Below this many copies per thread, waking a worker costs more than it saves.
-constexpr int kCopiesPerPart = 64;
+// Below this many copies per thread, waking a worker costs more than it saves. A step of
+// 256 copies (~40 us of stepping and copying) split in four was slower than on one thread in
+// 4 of 5 interleaved runs, by up to 35 % (load 6-9): a worker that wakes late, or is
+// preempted holding its part, stalls the whole reply; 64 a part had it split.
+constexpr int kCopiesPerPart = 256;
 
 v1::Error::Code code_of(sim::Error::Kind kind) {
   switch (kind) {
@@ -143,6 +147,11 @@ void ServerCore::serve(std::string_view client, const v1::Request& request, Repl
   } catch (const std::exception& e) {
     failed(v1::Error::INTERNAL, "", std::string("internal error: ") + e.what());
   }
+  if (metrics_) {
+    const v1::Response& r = reply.response();
+    metrics_->count(RequestMetrics::kind_of(request.payload_case()),
+                    r.has_error() ? r.error().code() : v1::Error::OK, Clock::now() - started);
+  }
 }
 
 std::string ServerCore::handle(std::string_view client, std::string_view request,
@@ -161,6 +170,7 @@ void ServerCore::refuse(std::string_view client, v1::Error::Code code, const std
                         Reply& reply, std::uint64_t request_id) {
   ++requests_;
   fail(client, "unknown", request_id, code, "", message, reply);
+  if (metrics_) metrics_->count(RequestMetrics::kUnknown, code, std::chrono::nanoseconds(0));
 }
 
 std::uint64_t ServerCore::request_id_of(std::string_view bytes) {
@@ -336,13 +346,19 @@ std::shared_ptr<Handle> ServerCore::step(std::string_view client, const v1::Step
       reinterpret_cast<const std::uint8_t*>(req.actions().data()), req.actions().size());
   env.check_actions(actions);
   v1::Batch* batch = reply.start_batch(v1::Response::kStep);
-  const BatchColumns columns = prepare_batch(env, batch, /*observations=*/false);
+  BatchColumns columns = prepare_batch(env, batch, /*observations=*/false);
+  // Each range copies its observations into the reply's buffer right after stepping them.
+  columns.observations =
+      reply.place_observations(static_cast<std::size_t>(env.size()) * env.observation_size(),
+                               step_fields_bounds(static_cast<std::size_t>(env.size()),
+                                                  env.autoreset() == sim::Autoreset::kSameStep));
   pool_.parallel_for(env.size(), env.size() / kCopiesPerPart, [&](int begin, int end) {
     env.step_range(actions, begin, end);
     encode_range(env, begin, end, columns);
   });
   encode_finals(env, batch);
   reply.set_observations(handle, env.observations());
+  if (metrics_) metrics_->count_env_steps(static_cast<std::uint64_t>(env.size()));
   return handle;
 }
 
