@@ -36,7 +36,8 @@
 // - onehot 1 [0], frames 1: the newest frame's cell kinds, one-hot (features.h), instead of
 //   the four grey frames: on grey levels dirt (150) lies between robot (76) and visited
 //   (226) and a network must carve it out before it sees a goal. With dropout 0 the input
-//   is sparse and the first layer adds one weight column per visible cell.
+//   is sparse (one-hot, or the memory observation's encoding) and the first layer adds one
+//   weight column per non-zero input.
 // Others: gamma 0.95, actor_lr 1e-4, critic_lr 1e-3 (Adam, as Keras' default optimiser),
 // tau 0.01, batch 128, replay_ratio 1 (samples trained per step of a copy: a batch of 128
 // every 128 steps over all copies, trained in learn() while the server steps; the paper
@@ -51,6 +52,7 @@
 
 #include "svc/agent/agent.h"
 #include "svc/agent/features.h"
+#include "svc/agent/learner.h"
 #include "svc/agent/registry.h"
 #include "svc/agent/replay_memory.h"
 #include "svc/agent/svc_a2c_networks.h"
@@ -59,7 +61,7 @@
 
 namespace svc::agent {
 
-class SvcA2c : public Agent {
+class SvcA2c : public Learner {
  public:
   explicit SvcA2c(AgentOptions& options);
   std::string_view algorithm() const override { return "svc-a2c"; }
@@ -68,10 +70,6 @@ class SvcA2c : public Agent {
   void learn() override;
   enum class ReplayAction { kSampled, kProbabilities };
 
-  bool learns() const override { return true; }
-  void set_training(bool training) override { training_ = training; }
-  void set_deterministic(bool deterministic) override { deterministic_ = deterministic; }
-  std::uint64_t updates() const override { return updates_; }
   void save(nn::CheckpointWriter& writer) override;
   void load(const nn::CheckpointReader& reader) override;
 
@@ -107,9 +105,7 @@ class SvcA2c : public Agent {
   ReplayMemory memory_;
   nn::Matrix last_probabilities_;        // of the last act(), one column per copy
   Input acting_, states_, next_states_;  // reused from call to call
-  bool training_ = true, deterministic_ = false;
-  std::uint64_t updates_ = 0;
-  double training_credit_ = 0;  // samples of training earned and not yet spent
+  double training_credit_ = 0;           // samples of training earned and not yet spent
 };
 
 }  // namespace svc::agent
