@@ -5,16 +5,20 @@
 // Then every agent at 16 copies on the tasks of scripts/compare_agents, each learner with its
 // LEARNERS row there (the parameters the comparison trains it with): the horizon task's
 // 100x100 maps, and the full task's observation (memory, one level, compass, STOP) on the
-// 16x16 maps of its curriculum's first stage and the 100x100 maps of its last.
+// 16x16 maps of its curriculum's first stage and the 100x100 maps of its last; each of these
+// measured after 2000 steps (svc-a2c's warmup), by resuming their checkpoint.
 // Prints one line per run, then one JSON object (the 16-copy figures as the headline).
 //
 //   agent_bench [--seconds S] [--server PATH] [--only NAME]...
 //
 // --only (repeatable) runs just the lines whose label (the algorithm, or algorithm-task)
 // starts with one of the NAMEs.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <string>
@@ -88,18 +92,31 @@ void run_tasks(const std::string& endpoint, double seconds, const std::vector<st
       o.envs = kEnvs;
       o.report_every_s = 1e9;
       set_task(task, algo, o);
+      // A first run of 2000 steps fills svc-a2c's replay memory to its warmup (learning
+      // nothing until then) and measures the rate; the measured run resumes its checkpoint,
+      // so its rate is that of a learner learning from every step, without the agent's
+      // construction (svc-a2c's memory: 2 x 50000 observations).
+      const std::string checkpoint = (std::filesystem::temp_directory_path() /
+                                      ("agent_bench_" + std::to_string(::getpid()) + ".ckpt"))
+                                         .string();
       o.steps = 2000;
+      o.save = checkpoint;
       std::ostringstream sink;
       const double rate = std::max(100.0, svc::agent::run_train(o, sink).steps_per_s);
-      o.steps = static_cast<std::uint64_t>(rate * seconds);
+      o.save.clear();
+      o.resume = checkpoint;
+      o.steps += static_cast<std::uint64_t>(rate * seconds);
       const auto p = svc::agent::run_train(o, sink);
+      std::filesystem::remove(checkpoint);
       if (algo == "random") random_rate = p.steps_per_s;
       char share[48] = "";
       if (algo != "random" && random_rate > 0)
         std::snprintf(share, sizeof share, "  %.2fx random", p.steps_per_s / random_rate);
-      std::printf("%-20s envs %2d: %10.0f env steps/s  %8.1f updates/s  (%llu steps in %.1f s)%s\n",
-                  label.c_str(), kEnvs, p.steps_per_s, p.updates_per_s,
-                  static_cast<unsigned long long>(p.steps), p.seconds, share);
+      std::printf(
+          "%-20s envs %2d: %10.0f env steps/s  %8.1f updates/s  (%llu steps after the first "
+          "2000)%s\n",
+          label.c_str(), kEnvs, p.steps_per_s, p.updates_per_s,
+          static_cast<unsigned long long>(p.steps - 2000), share);
       std::fflush(stdout);
       json[json_key(label) + "_train_steps_per_s_envs16"] = p.steps_per_s;
       json[json_key(label) + "_updates_per_s_envs16"] = p.updates_per_s;
