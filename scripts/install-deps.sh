@@ -30,10 +30,12 @@ PYTHON_PACKAGES=(
 )
 # pip install --no-build-isolation ./client/python into a venv (tests/client/python/test_install.py);
 # Gymnasium's check_env (test_gymnasium.py, vendored Gymnasium) imports cloudpickle; the
-# compose check (tests/docker/test_compose.py) parses YAML.
+# compose check (tests/docker/test_compose.py) parses YAML; the vendored Stable-Baselines3
+# (svc_client.sb3's tests) and the PyTorch example (client_examples/python/ppo_torch.py)
+# need PyTorch and pandas.
 PYTHON_DEV_PACKAGES=(
   python3-venv python3-pip python3-setuptools python3-cloudpickle python3-typing-extensions
-  python3-yaml
+  python3-yaml python3-torch python3-pandas
 )
 # scripts/container-check.sh runs the image's programs under an emulated Haswell and Nehalem.
 CONTAINER_CHECK_PACKAGES=(

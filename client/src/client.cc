@@ -247,6 +247,28 @@ Batch Client::reset(std::uint64_t handle, std::optional<std::uint64_t> seed,
   return batch;
 }
 
+Batch Client::reset_with_seeds(std::uint64_t handle, std::span<const std::uint64_t> seeds,
+                               std::span<const int> copies) {
+  v1::Request request;
+  auto* reset = request.mutable_reset();
+  reset->set_handle(handle);
+  reset->mutable_seeds()->Add(seeds.begin(), seeds.end());
+  for (int c : copies) {
+    if (c < 0) throw std::invalid_argument("copy indices are never negative");
+    reset->add_copies(static_cast<std::uint32_t>(c));
+  }
+  const auto& r = impl_->round_trip(request, v1::Response::kReset, "reset");
+  if (!seeds.empty() && !r.reset().seeds_applied()) {
+    throw ServerError(v1::Error::UNIMPLEMENTED, "seeds",
+                      "the server at " + endpoint_ +
+                          " reset the copies without their seeds: it predates per-copy seeds "
+                          "(ResetRequest.seeds); upgrade the server");
+  }
+  Batch batch;
+  detail::decode_batch(r.reset().batch(), impl_->observations, batch);
+  return batch;
+}
+
 Batch Client::step(std::uint64_t handle, std::span<const std::uint8_t> actions) {
   Batch batch;
   step(handle, actions, batch);

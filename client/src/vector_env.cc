@@ -82,6 +82,20 @@ const Batch& RemoteVectorEnv::reset(std::optional<std::uint64_t> seed) {
   return batch_;
 }
 
+const Batch& RemoteVectorEnv::reset_with_seeds(std::span<const std::uint64_t> seeds) {
+  if (parts_.empty()) throw std::logic_error("RemoteVectorEnv is closed");
+  if (seeds.size() != static_cast<std::size_t>(num_copies_)) {
+    throw std::invalid_argument("expected " + std::to_string(num_copies_) + " seeds, got " +
+                                std::to_string(seeds.size()));
+  }
+  start_whole(num_copies_, observation_size_, batch_);
+  for (const Part& p : parts_) {
+    append_part(p.client->reset_with_seeds(p.handle, seeds.subspan(p.first, p.count)), p.first,
+                batch_);
+  }
+  return batch_;
+}
+
 const Batch& RemoteVectorEnv::step(std::span<const std::uint8_t> actions) {
   send_step(actions);
   return receive_step();

@@ -1,10 +1,10 @@
 """Decoding a ``svc.v1.Batch`` (the result of a reset or step) into numpy arrays.
 
-The wire format is structure-of-arrays so that decoding costs the same for 1 or 1024
-copies: the observations are one byte string, viewed here with ``numpy.frombuffer`` (no
-copy, hence read-only arrays), and each metric is one packed repeated field, turned into
-one array. The metrics and their names come from svc.proto's descriptors (``vocabulary``):
-the proto's ``episode_return`` is SPEC.md's ``"return"``.
+The replies to resets and steps are read by ``svc_client.wire`` straight from the received
+bytes; ``decode_batch`` here reads a parsed protobuf ``Batch``, for the replies the fast
+reader leaves to protobuf (and for tests). Both give the same ``DecodedBatch``: writable
+arrays, one per field, the metrics by SPEC.md's names from svc.proto's descriptors
+(``vocabulary``; the proto's ``episode_return`` is ``"return"``).
 """
 
 from __future__ import annotations
@@ -53,7 +53,8 @@ class DecodedBatch:
 
 
 def _observations(data: bytes, count: int, shape: Sequence[int], what: str) -> np.ndarray:
-    flat = np.frombuffer(data, dtype=np.uint8)
+    # bytearray: the message's bytes are immutable, and the arrays handed out are writable.
+    flat = np.frombuffer(bytearray(data), dtype=np.uint8)
     expected = count * int(np.prod(shape, dtype=np.int64))
     if flat.size != expected:
         from .errors import ProtocolError

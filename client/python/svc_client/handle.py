@@ -7,14 +7,15 @@ the wire logic - request building, batch decoding, the spec - lives in one place
 from __future__ import annotations
 
 import secrets
-from typing import Any, Iterable, Optional, Tuple
+from typing import Any, Iterable, Optional, Sequence, Tuple
 
 import numpy as np
 
 from ._proto import pb
-from .batch import DecodedBatch, decode_batch
-from .errors import InvalidArgumentError, ProtocolError, SvcError
-from .transport import Connection
+from .batch import DecodedBatch
+from .errors import InvalidArgumentError, ProtocolError, SvcError, UnimplementedError
+from .transport import Connection, PendingCall
+from .wire import encode_step
 
 __all__ = ["RemoteHandle", "AUTORESET_MODES", "random_seed", "seed_or_random"]
 
@@ -57,33 +58,75 @@ class RemoteHandle:
         self.num_copies: int = made.spec.num_copies or num_copies
         self.closed = False
 
-    def reset(self, seed: Optional[int] = None,
-              copies: Optional[Iterable[int]] = None) -> DecodedBatch:
-        """New episodes (all copies, or ``copies``); ``seed`` re-seeds copy i with seed + i."""
+    def reset(self, seed: Optional[int] = None, copies: Optional[Iterable[int]] = None,
+              seeds: Optional[Sequence[int]] = None) -> DecodedBatch:
+        """New episodes (all copies, or ``copies``); ``seed`` re-seeds copy i with seed + i,
+        ``seeds`` re-seeds each copy reset with its own (one per copy, or per entry of
+        ``copies``)."""
         request = pb.ResetRequest(handle=self.handle)
         if seed is not None:
             request.seed = _seed_value(seed)
         if copies is not None:
             request.copies.extend(int(c) for c in copies)
-        reply = self.connection.call(pb.Request(reset=request), "reset")
-        return decode_batch(reply.batch, self.observation_shape)
+        if seeds is not None:
+            request.seeds.extend(_seed_value(s, "seeds") for s in seeds)
+        pending = self.connection.send(pb.Request(reset=request), "reset")
+        batch, seeds_applied = self.connection.receive_batch(pending, self.observation_shape)
+        if seeds is not None and len(request.seeds) and not seeds_applied:
+            raise UnimplementedError(
+                f"the server at {self.connection.address} reset the copies without their "
+                "seeds: it predates per-copy seeds (ResetRequest.seeds); upgrade the server",
+                field="seeds")
+        return batch
+
+    def reset_each(self, seeds: Sequence[Optional[int]],
+                   copies: Optional[Sequence[int]] = None) -> DecodedBatch:
+        """Gymnasium's per-copy seeds: copies[k] (copy k when ``copies`` is None) re-seeded
+        with seeds[k], or not re-seeded where seeds[k] is None."""
+        which = None if copies is None else [int(c) for c in copies]
+        indices = which if which is not None else list(range(self.num_copies))
+        if len(seeds) != len(indices):
+            raise InvalidArgumentError(f"{len(seeds)} seeds for {len(indices)} copies: give "
+                                       "one per copy reset", field="seeds")
+        seeded = [(c, s) for c, s in zip(indices, seeds) if s is not None]
+        if not seeded:
+            return self.reset(copies=which)
+        if len(seeded) == len(indices):
+            first = _seed_value(seeds[0], "seeds")
+            if which is None and all(_seed_value(s, "seeds") == first + i
+                                     for i, s in enumerate(seeds)):
+                return self.reset(seed=first)  # seed + i: what every server knows
+            return self.reset(copies=which, seeds=seeds)  # type: ignore[arg-type]
+        # Some re-seeded, some not: two resets; the second's reply holds every copy.
+        self.reset(copies=[c for c, _ in seeded], seeds=[s for _, s in seeded])
+        return self.reset(copies=[c for c, s in zip(indices, seeds) if s is None])
 
     def step(self, actions: np.ndarray) -> DecodedBatch:
         """One step of every copy; ``actions`` is one integer per copy."""
+        return self.receive_step(self.send_step(actions))
+
+    def send_step(self, actions: np.ndarray) -> PendingCall:
+        """step() in two halves: this one checks and sends the actions and returns at once."""
         if actions.shape != (self.num_copies,):
             raise InvalidArgumentError(
                 f"expected {self.num_copies} actions, got an array of shape {actions.shape}",
                 field="actions")
-        if not np.issubdtype(actions.dtype, np.integer):
-            if not np.all(np.mod(actions, 1) == 0):
-                raise InvalidArgumentError("actions must be integers", field="actions")
-        if np.any(actions < 0) or np.any(actions > 255):
-            raise InvalidArgumentError(
-                f"actions must be in 0..{max(self.spec.num_actions, 1) - 1}, got {actions}",
-                field="actions")
-        request = pb.StepRequest(handle=self.handle, actions=actions.astype(np.uint8).tobytes())
-        reply = self.connection.call(pb.Request(step=request), "step")
-        return decode_batch(reply.batch, self.observation_shape)
+        if actions.dtype != np.uint8:
+            if not np.issubdtype(actions.dtype, np.integer):
+                if not np.all(np.mod(actions, 1) == 0):
+                    raise InvalidArgumentError("actions must be integers", field="actions")
+            if np.any(actions < 0) or np.any(actions > 255):
+                raise InvalidArgumentError(
+                    f"actions must be in 0..{max(self.spec.num_actions, 1) - 1}, got {actions}",
+                    field="actions")
+        data = actions.astype(np.uint8, copy=False).tobytes()
+        handle = self.handle
+        return self.connection.send(lambda request_id: encode_step(request_id, handle, data),
+                                    "step")
+
+    def receive_step(self, pending: PendingCall) -> DecodedBatch:
+        """The second half of step(): waits for the reply to send_step()."""
+        return self.connection.receive_batch(pending, self.observation_shape)[0]
 
     def render(self, copy: int = 0) -> np.ndarray:
         """The Figure 3 picture of one copy as uint8[H, W, 3] (raw RGB on the wire)."""
@@ -94,8 +137,8 @@ class RemoteHandle:
                 len(reply.data) != reply.height * reply.width * channels:
             raise ProtocolError(f"asked for raw RGB, got format {reply.format} with "
                                 f"{len(reply.data)} bytes for {reply.height}x{reply.width}")
-        return np.frombuffer(reply.data, dtype=np.uint8).reshape(reply.height, reply.width,
-                                                                 channels)
+        return np.frombuffer(bytearray(reply.data), dtype=np.uint8).reshape(
+            reply.height, reply.width, channels)  # writable, as every array handed out
 
     def close(self) -> None:
         """Closes the handle on the server; idempotent, and quiet if the server is gone

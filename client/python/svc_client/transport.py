@@ -23,19 +23,30 @@ from __future__ import annotations
 import itertools
 import os
 import time
-from typing import Any, Optional
+from typing import Any, NamedTuple, Optional, Sequence, Tuple
 
 import zmq
 
+from . import wire
 from ._proto import PROTOCOL_VERSION, pb
+from .batch import DecodedBatch, decode_batch
 from .curve import CurveKeys
 from .errors import (FailedPreconditionError, ProtocolError, ProtocolVersionError, SvcError,
                      SvcTimeout, error_from_code)
 
-__all__ = ["Connection", "DEFAULT_ADDRESS", "CLIENT_NAME"]
+__all__ = ["Connection", "PendingCall", "DEFAULT_ADDRESS", "CLIENT_NAME"]
 
 DEFAULT_ADDRESS = "tcp://127.0.0.1:5555"
 CLIENT_NAME = "svc_client-python 0.1.0"
+
+
+class PendingCall(NamedTuple):
+    """A request sent and not yet answered: Connection.send() -> receive()."""
+
+    request_id: int
+    expect: str
+    deadline: float
+    budget: float
 
 
 def _code_name(code: int) -> str:
@@ -72,6 +83,7 @@ class Connection:
         self._said_hello = False
         self._closed = False
         self._budget = self.timeout
+        self._in_flight: Optional[PendingCall] = None
         #: The server's HelloResponse (version, limits) after the last hello.
         self.server_hello: Optional[Any] = None
         #: How many times a socket was dropped after a timeout (for logs and tests).
@@ -107,6 +119,7 @@ class Connection:
             self._socket.close(linger=0)
             self._socket = None
         self._said_hello = False
+        self._in_flight = None  # its answer, if any, went with the socket
 
     def close(self) -> None:
         """Closes the socket; idempotent. Handles are not closed here (see SvcEnv.close)."""
@@ -154,11 +167,46 @@ class Connection:
         Raises the SvcError subclass of a server Error, SvcTimeout after the deadline
         (the whole call, a needed hello included), ProtocolError for a wrong reply kind.
         """
-        self._budget = self.timeout if timeout is None else timeout
-        deadline = time.monotonic() + self._budget
+        return self.receive(self.send(request, expect, timeout))
+
+    def send(self, request: Any, expect: str, timeout: Optional[float] = None) -> "PendingCall":
+        """The first half of call(): sends and returns at once; receive() or
+        receive_batch() waits for the answer. One request is in flight at a time.
+
+        ``request`` is a pb.Request without id, or a function of the request id returning
+        the serialized request (for the step, which svc_client.wire writes itself).
+        """
+        if self._in_flight is not None:
+            raise SvcError(f"{self._in_flight.expect} is still waiting for its reply: receive "
+                           f"it (step_wait()) before sending {expect}",
+                           code="FAILED_PRECONDITION")
+        budget = self.timeout if timeout is None else timeout
+        self._budget = budget
+        deadline = time.monotonic() + budget
         if not self._said_hello:
             self._hello(deadline)
-        return self._round_trip(request, expect, deadline)
+        return self._send(request, expect, deadline, budget)
+
+    def receive(self, pending: "PendingCall") -> Any:
+        """The answer to ``pending`` as its protobuf message (e.g. a pb.MakeResponse)."""
+        frame, head = self._receive_frame(pending)
+        return self._parse(frame, pending.expect)
+
+    def receive_batch(self, pending: "PendingCall",
+                      shape: Sequence[int]) -> Tuple[DecodedBatch, bool]:
+        """The answer to a reset or step as arrays (observations of one copy's ``shape``,
+        views of the received frame), and ResetResponse.seeds_applied."""
+        frame, (_, which, offset, length) = self._receive_frame(pending)
+        expected = wire.RESPONSE_STEP if pending.expect == "step" else wire.RESPONSE_RESET
+        if which == expected:
+            try:
+                fields, seeds_applied = wire.read_batch_payload(frame, offset, length, shape)
+                return DecodedBatch(**fields), seeds_applied
+            except wire.WireFormatError:
+                pass  # not the shape the server writes: protobuf reads it (slower, same data)
+        answer = self._parse(frame, pending.expect)
+        return (decode_batch(answer.batch, shape),
+                bool(getattr(answer, "seeds_applied", False)))
 
     def ping(self, payload: bytes = b"", timeout: Optional[float] = None) -> float:
         """Round-trip time in seconds of a ping that touches no handle."""
@@ -169,33 +217,66 @@ class Connection:
         return time.monotonic() - start
 
     def _round_trip(self, request: Any, expect: str, deadline: float) -> Any:
+        return self.receive(self._send(request, expect, deadline, self._budget))
+
+    def _send(self, request: Any, expect: str, deadline: float, budget: float) -> "PendingCall":
         sock = self._open()
         request_id = next(self._ids)
-        request.request_id = request_id
-        data = request.SerializeToString()
+        if callable(request):
+            data = request(request_id)
+        else:
+            request.request_id = request_id
+            data = request.SerializeToString()
         while True:  # a DEALER with a connect()ed endpoint queues; this only waits on HWM
             try:
                 sock.send(data, zmq.NOBLOCK)
                 break
             except zmq.Again:
                 self._wait(sock, zmq.POLLOUT, deadline, expect)
+        self._in_flight = PendingCall(request_id, expect, deadline, budget)
+        return self._in_flight
+
+    def _receive_frame(self, pending: "PendingCall") -> Tuple[Any, Tuple[int, int, int, int]]:
+        """The frame answering ``pending`` (stale answers to given-up requests dropped)."""
+        if pending is not self._in_flight:
+            raise SvcError(f"no {pending.expect} is waiting for its reply",
+                           code="FAILED_PRECONDITION")
+        self._in_flight = None
+        self._budget = pending.budget
+        sock = self._open()
         while True:
-            self._wait(sock, zmq.POLLIN, deadline, expect)
-            frames = sock.recv_multipart(zmq.NOBLOCK)
-            response = pb.Response()
+            frame = self._recv(sock, pending)
             try:
                 # A REQ-style empty delimiter may precede the message: the body is last.
-                response.ParseFromString(frames[-1])
-            except Exception as exc:  # google.protobuf.message.DecodeError
-                self._drop_socket()
-                raise ProtocolError(f"the peer at {self.address} sent something that is not "
-                                    "an svc protocol v1 Response") from exc
-            which = response.WhichOneof("payload")
-            if response.request_id != request_id and not (
-                    response.request_id == 0 and which == "error"):
+                head = wire.read_head(frame.buffer)
+            except wire.WireFormatError:
+                head = self._head_by_protobuf(frame)
+            request_id, which = head[0], head[1]
+            if request_id != pending.request_id and not (
+                    request_id == 0 and which == wire.RESPONSE_ERROR):
                 self.stale_replies += 1  # the late answer to a request we gave up on
                 continue
-            break
+            return frame, head
+
+    def _head_by_protobuf(self, frame: Any) -> Tuple[int, int, int, int]:
+        response = self._parse_response(frame)
+        which = response.WhichOneof("payload")
+        number = response.DESCRIPTOR.fields_by_name[which].number if which else 0
+        return response.request_id, number, 0, 0
+
+    def _parse_response(self, frame: Any) -> Any:
+        response = pb.Response()
+        try:
+            response.ParseFromString(frame.bytes)
+        except Exception as exc:  # google.protobuf.message.DecodeError
+            self._drop_socket()
+            raise ProtocolError(f"the peer at {self.address} sent something that is not "
+                                "an svc protocol v1 Response") from exc
+        return response
+
+    def _parse(self, frame: Any, expect: str) -> Any:
+        response = self._parse_response(frame)
+        which = response.WhichOneof("payload")
         if which == "error":
             err = response.error
             raise error_from_code(_code_name(err.code), err.message, err.field)
@@ -203,10 +284,28 @@ class Connection:
             raise ProtocolError(f"asked for {expect}, the server answered {which}")
         return getattr(response, which)
 
+    def _recv(self, sock: zmq.Socket, pending: "PendingCall") -> Any:
+        """The next message's last frame (a REQ-style empty delimiter may precede it), or
+        SvcTimeout at the deadline. A blocking receive bounded by ZMQ_RCVTIMEO, not a poll
+        and then a receive: one wait, and no poller to build on every round trip. With
+        copy=False the frame is the message libzmq received, and its memory is writable:
+        the observations are handed out as views of it."""
+        remaining = pending.deadline - time.monotonic()
+        if remaining > 0:
+            sock.setsockopt(zmq.RCVTIMEO, max(1, int(remaining * 1000)))
+            try:
+                return sock.recv_multipart(copy=False)[-1]
+            except zmq.Again:
+                pass
+        self._give_up(pending.expect)
+
     def _wait(self, sock: zmq.Socket, event: int, deadline: float, what: str) -> None:
         remaining = deadline - time.monotonic()
         if remaining > 0 and sock.poll(max(1, int(remaining * 1000)), event):
             return
+        self._give_up(what)
+
+    def _give_up(self, what: str) -> None:
         self._drop_socket()
         self.reconnects += 1
         hint = ("is svc-server running there, and is the server key right?" if self.curve

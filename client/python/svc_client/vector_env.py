@@ -10,14 +10,14 @@ masks, ``final_obs``/``final_info`` in same-step mode).
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Sequence, Tuple
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from .batch import DecodedBatch, INFO_KEYS
 from .config import make_config
 from .curve import CurveKeys
-from .errors import ResetNeeded
+from .errors import InvalidArgumentError, ResetNeeded
 from .handle import AUTORESET_MODES, RemoteHandle, seed_or_random
 from .spaces import HAVE_GYMNASIUM, make_box, make_discrete, make_multi_discrete
 from .transport import DEFAULT_ADDRESS, Connection
@@ -44,11 +44,14 @@ def _mode_name(mode: Any) -> str:
 
 
 def _with_masks(arrays: Dict[str, np.ndarray], mask: np.ndarray) -> Dict[str, Any]:
-    """Gymnasium's vector info layout: each key's array and a ``_key`` bool mask."""
+    """Gymnasium's vector info layout: each key's array and a ``_key`` bool mask (rows of
+    one array: one allocation, and still a mask of its own per key)."""
+    masks = np.empty((len(INFO_KEYS), mask.shape[0]), dtype=bool)
+    masks[:] = mask
     out: Dict[str, Any] = {}
-    for key in INFO_KEYS:
+    for i, key in enumerate(INFO_KEYS):
         out[key] = arrays[key]
-        out["_" + key] = mask.copy()
+        out["_" + key] = masks[i]
     return out
 
 
@@ -119,12 +122,14 @@ class SvcVectorEnv(_VectorBase):  # type: ignore[misc, valid-type]
         assert self._connection is not None
         return self._connection
 
-    def reset(self, seed: Optional[int] = None,
+    def reset(self, seed: Union[int, Sequence[Optional[int]], None] = None,
               options: Optional[Dict[str, Any]] = None) -> Tuple[np.ndarray, Dict[str, Any]]:
         """Resets all copies, or those of ``options["reset_mask"]`` (bool[num_envs]).
 
-        ``seed`` (an int) re-seeds copy i with seed + i, as Gymnasium's vector envs do.
-        The result always holds every copy's observation and info.
+        ``seed`` as Gymnasium's vector envs take it: an int re-seeds copy i with seed + i; a
+        list of ``num_envs`` seeds re-seeds copy i with seed[i] (None: not re-seeded), and
+        with a mask only the masked copies' entries are used. The result always holds every
+        copy's observation and info.
         """
         options = dict(options or {})
         copies: Optional[Sequence[int]] = None
@@ -132,9 +137,6 @@ class SvcVectorEnv(_VectorBase):  # type: ignore[misc, valid-type]
         if options:
             raise ValueError(f"SvcVectorEnv.reset() options: only 'reset_mask', got "
                              f"{sorted(options)}")
-        if seed is not None and not isinstance(seed, (int, np.integer)):
-            raise TypeError("seed must be one int (copy i gets seed + i); per-copy seed "
-                            "lists are not supported by the protocol")
         if mask is not None:
             mask = np.asarray(mask, dtype=bool)
             if mask.shape != (self.num_envs,):
@@ -143,7 +145,17 @@ class SvcVectorEnv(_VectorBase):  # type: ignore[misc, valid-type]
                 raise ValueError("reset_mask selects no copy")
             copies = np.flatnonzero(mask).tolist()
         assert self._handle is not None
-        batch = self._handle.reset(seed=seed, copies=copies)
+        if seed is None or isinstance(seed, (int, np.integer)):
+            batch = self._handle.reset(seed=seed, copies=copies)
+        else:
+            seeds = list(seed)
+            if len(seeds) != self.num_envs:
+                raise InvalidArgumentError(
+                    f"seed: a list of {self.num_envs} seeds (one per copy), got {len(seeds)}",
+                    field="seed")
+            if copies is not None:
+                seeds = [seeds[i] for i in copies]
+            batch = self._handle.reset_each(seeds, copies)
         self._needs_reset = False
         return batch.observations, _with_masks(batch.infos, self._all)
 

@@ -73,6 +73,37 @@ void check_totals(const Limits& limits, std::uint64_t copies_in_use, std::uint64
                 std::to_string(limits.max_cells_total) + " are in use");
 }
 
+// ResetRequest.seeds: copies[k] (or copy k when `copies` is empty) re-seeded with seeds[k].
+// Everything is checked before any copy is reset, so a refused request changes nothing.
+void reset_with_seeds(sim::VectorEnv& env, const v1::ResetRequest& req,
+                      const std::vector<int>& copies) {
+  const std::size_t expected = copies.empty() ? std::size_t(env.size()) : copies.size();
+  if (req.has_seed()) {
+    throw RequestError(v1::Error::INVALID_ARGUMENT, "seeds",
+                       "give seed (copy i gets seed + i) or seeds (one per copy), not both");
+  }
+  if (std::size_t(req.seeds_size()) != expected) {
+    throw RequestError(v1::Error::INVALID_ARGUMENT, "seeds",
+                       std::to_string(req.seeds_size()) + " seeds for " + std::to_string(expected) +
+                           (copies.empty() ? " copies: give one per copy of the handle"
+                                           : " copies listed: give one per entry of copies"));
+  }
+  for (std::size_t k = 0; k < copies.size(); ++k) {
+    if (copies[k] >= env.size()) {
+      throw RequestError(
+          v1::Error::NOT_FOUND, "copies[" + std::to_string(k) + "]",
+          "no copy " + std::to_string(copies[k]) + " in a handle of " + std::to_string(env.size()));
+    }
+  }
+  for (std::size_t k = 0; k < expected; ++k) {
+    const int copy = copies.empty() ? int(k) : copies[k];
+    // The simulator re-seeds copy i with seed + i: offset by i (mod 2^64) so that it gets
+    // seeds[k] itself.
+    const int one[] = {copy};
+    env.reset(req.seeds(int(k)) - std::uint64_t(copy), one);
+  }
+}
+
 }  // namespace
 
 std::string_view server_version() {
@@ -320,10 +351,15 @@ std::shared_ptr<Handle> ServerCore::reset(std::string_view client, const v1::Res
   for (std::uint32_t c : req.copies()) {
     copies.push_back(c > static_cast<std::uint32_t>(INT_MAX) ? INT_MAX : static_cast<int>(c));
   }
-  std::optional<std::uint64_t> seed;
-  if (req.has_seed()) seed = req.seed();
-  env.reset(seed, copies);
+  if (req.seeds_size() == 0) {
+    std::optional<std::uint64_t> seed;
+    if (req.has_seed()) seed = req.seed();
+    env.reset(seed, copies);
+  } else {
+    reset_with_seeds(env, req, copies);
+  }
   encode_batch(env, reply.start_batch(v1::Response::kReset), /*observations=*/false);
+  reply.reset_.set_seeds_applied(req.seeds_size() != 0);
   reply.set_observations(handle, env.observations());
   return handle;
 }

@@ -123,6 +123,11 @@ class Client {
             v1::AutoresetMode autoreset = v1::AUTORESET_MODE_NEXT_STEP);
   Batch reset(std::uint64_t handle, std::optional<std::uint64_t> seed = std::nullopt,
               std::span<const int> copies = {});
+  // Gymnasium's reset(seed=[s0, s1, ...]): copy i re-seeded with seeds[i], or, with `copies`,
+  // copies[k] with seeds[k] (one seed per entry). A server that predates per-copy seeds
+  // ignores them: that is a ServerError UNIMPLEMENTED naming "seeds".
+  Batch reset_with_seeds(std::uint64_t handle, std::span<const std::uint64_t> seeds,
+                         std::span<const int> copies = {});
   Batch step(std::uint64_t handle, std::span<const std::uint8_t> actions);
   Rendered render(std::uint64_t handle, int copy = 0,
                   v1::RenderFormat format = v1::RENDER_FORMAT_PNG);

@@ -28,6 +28,8 @@ class RemoteVectorEnv {
 
   // The result covers all copies in order, whichever servers hold them.
   const Batch& reset(std::optional<std::uint64_t> seed = std::nullopt);
+  // One seed per copy of the whole (copy i re-seeded with seeds[i]), whichever server holds it.
+  const Batch& reset_with_seeds(std::span<const std::uint64_t> seeds);
   const Batch& step(std::span<const std::uint8_t> actions);  // steps every server at once
   // step() in two halves, so the caller can compute while the servers step: send_step()
   // returns once the requests are sent; receive_step() waits for the replies. Exactly one

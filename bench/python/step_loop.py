@@ -1,0 +1,44 @@
+#!/usr/bin/env python3
+"""step_loop.py: a fixed number of batched steps through SvcVectorEnv and nothing else, for
+counting what a step costs the Python client under callgrind (instructions.sh), which the
+machine's load cannot change as it changes times; bench/wire/step_loop is the C++ client's.
+
+    step_loop.py ENDPOINT COPIES STEPS [--protobuf]
+
+--protobuf reads the replies with protobuf's parser and decode_batch, the path before
+svc_client.wire, to compare with.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from svc_client import SvcVectorEnv, wire
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("endpoint")
+    parser.add_argument("copies", type=int)
+    parser.add_argument("steps", type=int)
+    parser.add_argument("--protobuf", action="store_true")
+    args = parser.parse_args()
+    if args.protobuf:
+        def refuse(*_: object) -> None:
+            raise wire.WireFormatError("protobuf's parser asked for")
+        wire.read_batch_payload = refuse
+    # Moves only and SPEC.md's default configuration, as bench/wire/step_loop.
+    rng = np.random.default_rng(1)
+    actions = [rng.integers(0, 4, size=args.copies).astype(np.uint8) for _ in range(8)]
+    with SvcVectorEnv(args.endpoint, args.copies, seed=100, collision="bump") as envs:
+        envs.reset()
+        for i in range(args.steps):
+            envs.step(actions[i & 7])
+    print(f"{args.steps} steps of {args.copies} copies")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,170 @@
+"""svc_client.wire, the fast reader of reset and step replies, against protobuf's own parser.
+
+No server: replies are built with protobuf and serialized, then read both ways. The fast
+reader must give exactly what protobuf reads (decode_batch of the parsed message), for
+every shape the server can send, and refuse (WireFormatError, so that the caller falls back
+to protobuf) what it does not read, never read it wrong.
+"""
+
+from __future__ import annotations
+
+import unittest
+
+import numpy as np
+
+from svc_client import INFO_KEYS, METRICS
+from svc_client._proto import pb
+from svc_client.batch import decode_batch
+from svc_client.wire import (RESPONSE_RESET, RESPONSE_STEP, WireFormatError, decode_varints,
+                             encode_step, read_batch_payload, read_head)
+
+SHAPE = (2, 3, 3)
+RNG = np.random.default_rng(7)
+
+
+def infos(count: int, big: bool) -> pb.Infos:
+    """Metrics of ``count`` copies; ``big`` puts every varint length 1..5 in."""
+    out = pb.Infos()
+    for metric in METRICS:
+        if metric.dtype == np.float64:
+            values = RNG.normal(size=count) * 1e3
+        else:
+            top = 2**32 - 1 if big else 100
+            values = RNG.integers(0, top, size=count, endpoint=True)
+            if big and count >= 5:
+                values[:5] = [0, 127, 128, 2**21, 2**32 - 1]
+        getattr(out, metric.field).extend(values.tolist())
+    return out
+
+
+def batch(count: int, finals: int = 0, big: bool = True) -> pb.Batch:
+    out = pb.Batch(num_copies=count)
+    out.observations = RNG.integers(0, 256, size=count * 18, dtype=np.uint8).tobytes()
+    out.rewards.extend(RNG.normal(size=count).astype(np.float32).tolist())
+    out.terminated.extend(RNG.integers(0, 2, size=count).astype(bool).tolist())
+    out.truncated.extend(RNG.integers(0, 2, size=count).astype(bool).tolist())
+    out.infos.CopyFrom(infos(count, big))
+    if finals:
+        out.final_copies.extend(sorted(RNG.choice(count, finals, replace=False).tolist()))
+        out.final_observations = RNG.integers(0, 256, size=finals * 18,
+                                              dtype=np.uint8).tobytes()
+        out.final_infos.CopyFrom(infos(finals, big))
+    return out
+
+
+def fast(response: pb.Response) -> tuple:
+    data = bytearray(response.SerializeToString())  # writable, as a received frame is
+    request_id, which, offset, length = read_head(memoryview(data))
+    fields, seeds_applied = read_batch_payload(data, offset, length, SHAPE)
+    return request_id, which, fields, seeds_applied
+
+
+class FastReaderTest(unittest.TestCase):
+    def assert_same(self, got: dict, message: pb.Batch) -> None:
+        want = decode_batch(message, SHAPE)
+        for name in ("observations", "rewards", "terminated", "truncated", "final_copies",
+                     "final_observations"):
+            self.assertEqual(got[name].dtype, getattr(want, name).dtype, name)
+            np.testing.assert_array_equal(got[name], getattr(want, name), name)
+        for which in ("infos", "final_infos"):
+            self.assertEqual(list(got[which]), list(INFO_KEYS))
+            for key in INFO_KEYS:
+                self.assertEqual(got[which][key].dtype, getattr(want, which)[key].dtype, key)
+                np.testing.assert_array_equal(got[which][key], getattr(want, which)[key],
+                                              f"{which}[{key}]")
+
+    def test_step_reply_reads_as_protobuf_reads_it(self) -> None:
+        for count, finals in ((1, 0), (7, 0), (256, 0), (256, 9), (5, 5)):
+            with self.subTest(count=count, finals=finals):
+                message = batch(count, finals)
+                reply = pb.Response(request_id=2**40 + 3, step=pb.StepResponse(batch=message))
+                request_id, which, fields, seeds_applied = fast(reply)
+                self.assertEqual((request_id, which, seeds_applied),
+                                 (2**40 + 3, RESPONSE_STEP, False))
+                self.assert_same(fields, message)
+
+    def test_reset_reply_with_seeds_applied(self) -> None:
+        message = batch(4, big=False)
+        for applied in (False, True):
+            reply = pb.Response(request_id=9, reset=pb.ResetResponse(batch=message,
+                                                                     seeds_applied=applied))
+            _, which, fields, seeds_applied = fast(reply)
+            self.assertEqual((which, seeds_applied), (RESPONSE_RESET, applied))
+            self.assert_same(fields, message)
+
+    def test_observations_are_writable_views_of_the_frame(self) -> None:
+        message = batch(3)
+        data = bytearray(pb.Response(request_id=1, step=pb.StepResponse(batch=message))
+                         .SerializeToString())
+        _, _, offset, length = read_head(memoryview(data))
+        fields, _ = read_batch_payload(data, offset, length, SHAPE)
+        obs = fields["observations"]
+        self.assertEqual(obs.shape, (3, *SHAPE))
+        self.assertTrue(obs.flags.writeable)
+        self.assertFalse(obs.flags.owndata, "a view of the received bytes, not a copy")
+        obs[0, 0, 0, 0] ^= 0xFF
+        self.assertIn(bytes(obs[0].reshape(-1)), bytes(data), "the frame itself")
+        for name in ("rewards", "terminated", "truncated"):
+            self.assertTrue(fields[name].flags.writeable, name)
+            self.assertTrue(fields[name].flags.aligned, name)
+
+    def test_missing_fields_read_as_protobuf_defaults(self) -> None:
+        message = pb.Batch(num_copies=3, observations=bytes(54))  # no rewards, flags, infos
+        _, _, fields, _ = fast(pb.Response(request_id=1, step=pb.StepResponse(batch=message)))
+        self.assert_same(fields, message)
+        np.testing.assert_array_equal(fields["rewards"], np.zeros(3, np.float32))
+
+    def test_what_it_does_not_read_is_refused_not_misread(self) -> None:
+        # An unpacked repeated field (legal protobuf, never written by the server).
+        unpacked = bytes([0x08, 2, 0x12, 36]) + bytes(36) + bytes([0x20, 1, 0x20, 0])
+        reply = pb.Response(request_id=1, step=pb.StepResponse(batch=pb.Batch()))
+        raw = bytearray(reply.SerializeToString())
+        step = bytes([0x0A, len(unpacked)]) + unpacked  # StepResponse.batch
+        frame = bytearray([0x08, 1, 0x6A, len(step)]) + step
+        check = pb.Response()
+        check.ParseFromString(bytes(frame))  # protobuf reads it...
+        self.assertEqual(list(check.step.batch.terminated), [True, False])
+        _, _, offset, length = read_head(memoryview(frame))
+        with self.assertRaises(WireFormatError):  # ...the fast reader declines it
+            read_batch_payload(frame, offset, length, (3, 3, 2))
+        # Cut short: a field runs past the end.
+        with self.assertRaises(WireFormatError):
+            read_head(memoryview(raw + bytes([0x6A, 50, 1])))
+        # A varint of more than ten bytes.
+        with self.assertRaises(WireFormatError):
+            read_head(memoryview(bytes([0x08] + [0xFF] * 11 + [0x01])))
+
+    def test_decode_varints_every_length(self) -> None:
+        values = np.array([0, 1, 127, 128, 300, 2**14, 2**21 - 1, 2**28, 2**32 - 1, 2**35 + 5],
+                          dtype=np.uint64)
+        encoded = pb.Infos()
+        # uint32 would truncate 2**35 + 5: build the bytes by hand for the last one.
+        encoded.cleaned.extend(values[:-1].tolist())
+        raw = encoded.SerializeToString()
+        payload = np.frombuffer(raw[2:], dtype=np.uint8)  # tag, length, then the varints
+        tail = np.array([0x85, 0x80, 0x80, 0x80, 0x80, 0x01], dtype=np.uint8)  # 2**35 + 5
+        data = np.concatenate([payload, tail])
+        # uint32, as protobuf keeps the low 32 bits of a uint32 field's longer varint.
+        got, ends = decode_varints(data)
+        np.testing.assert_array_equal(got, values.astype(np.uint32))
+        np.testing.assert_array_equal(ends, np.flatnonzero(data < 0x80))
+        # Up to three bytes each (the path most replies take), lengths mixed.
+        short = RNG.integers(0, 2**21, size=500) >> RNG.integers(0, 21, size=500)
+        encoded = pb.Infos()
+        encoded.cleaned.extend(short.tolist())
+        raw = encoded.SerializeToString()
+        got, _ = decode_varints(np.frombuffer(raw[3:], dtype=np.uint8))  # tag, 2-byte length
+        np.testing.assert_array_equal(got, short)
+        with self.assertRaises(WireFormatError):
+            decode_varints(np.array([0x80], dtype=np.uint8))  # ends inside a varint
+
+    def test_encode_step_is_what_protobuf_writes(self) -> None:
+        for request_id, handle, actions in ((1, 1, b"\x00"), (2**33, 2**50, bytes(range(5)) * 60),
+                                            (7, 300, b"")):
+            want = pb.Request(request_id=request_id,
+                              step=pb.StepRequest(handle=handle, actions=actions))
+            self.assertEqual(encode_step(request_id, handle, actions), want.SerializeToString())
+
+
+if __name__ == "__main__":
+    unittest.main()
