@@ -3,9 +3,10 @@
 #   1. the Release build and its whole test suite (ctest),
 #   2. a minute of fuzzing the server's request path (clang, libFuzzer, ASan + UBSan),
 #   3. the test suite again, built with AddressSanitizer and UndefinedBehaviorSanitizer, all
-#      but the six learning tests (label `learning`): sanitized, their training budgets take
-#      ten times longer (reinforce: 562 s), and the same agent code runs sanitized in the
-#      agent tests, which train and evaluate every agent against a real server.
+#      but the learning tests (label `learning`: the agents' six, and the Python client's
+#      Stable-Baselines3 and PyTorch training): sanitized, their training budgets take ten
+#      times longer (reinforce: 562 s), and the same agent code runs sanitized in the agent
+#      tests, which train and evaluate every agent against a real server.
 # SVC_QUICK=1 runs only the first. Extra arguments go to the first build's cmake.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,4 +1,5 @@
-# The example agent stays in the source tree; tests run it from there.
+# The example agents stay in the source tree; tests run them from there.
 set(SVC_RANDOM_AGENT_PY ${CMAKE_CURRENT_SOURCE_DIR}/random_agent.py CACHE INTERNAL "")
-install(PROGRAMS random_agent.py DESTINATION ${CMAKE_INSTALL_DATADIR}/svc/examples/python
+set(SVC_PPO_TORCH_PY ${CMAKE_CURRENT_SOURCE_DIR}/ppo_torch.py CACHE INTERNAL "")
+install(PROGRAMS random_agent.py ppo_torch.py DESTINATION ${CMAKE_INSTALL_DATADIR}/svc/examples/python
   COMPONENT python)

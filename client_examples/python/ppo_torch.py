@@ -6,7 +6,7 @@
 
 All copies live on one server handle (SvcVectorEnv): one request steps them all, and the
 server resets an ended copy in the same step (autoreset "same_step"). The policy is a small
-MLP over the observation (grey levels / 255). Progress is printed after every update; at
+MLP over the observation (the cell kinds in view, one-hot). Progress is printed after every update; at
 the end the policy and a random walk (uniform over the four moves) each play one episode on
 every held-out map (seeds --eval-seed + i, never trained on), and the learning curve is
 saved as a picture beside the random walk's level. The last line is JSON, for scripts.
@@ -19,7 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
-from typing import Dict, List, Optional
+from typing import Callable, Dict, List, Optional
 
 import numpy as np
 import torch
@@ -45,6 +45,8 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     p.add_argument("--ent-coef", type=float, default=0.01)
     p.add_argument("--vf-coef", type=float, default=0.5)
     p.add_argument("--max-grad-norm", type=float, default=0.5)
+    p.add_argument("--reward-scale", type=float, default=0.1,
+                   help="rewards are multiplied by this for learning (a STOP can cost -60)")
     p.add_argument("--hidden", type=int, default=64, help="units per hidden layer")
     p.add_argument("--eval-episodes", type=int, default=64, help="held-out maps")
     p.add_argument("--eval-seed", type=int, default=900_000, help="first held-out map seed")
@@ -58,6 +60,8 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
     p.add_argument("--view-radius", type=int, default=2)
     p.add_argument("--frames", type=int, default=1)
     p.add_argument("--collision", choices=("bump", "terminate"), default="bump")
+    p.add_argument("--observation", choices=("cells", "gray"), default="cells",
+                   help="cells: the cell kinds, one-hot for the network; gray: grey / 255")
     args = p.parse_args(argv)
     if args.num_envs * args.num_steps % args.minibatches:
         p.error("--num-envs x --num-steps must be a multiple of --minibatches")
@@ -66,7 +70,8 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
 
 def env_config(args: argparse.Namespace) -> Dict[str, object]:
     return dict(height=args.height, width=args.width, max_steps=args.max_steps,
-                view_radius=args.view_radius, frames=args.frames, collision=args.collision)
+                view_radius=args.view_radius, frames=args.frames, collision=args.collision,
+                observation=args.observation)
 
 
 def layer(inputs: int, outputs: int, std: float = np.sqrt(2)) -> nn.Linear:
@@ -98,13 +103,18 @@ class Agent(nn.Module):
         return action, dist.log_prob(action), dist.entropy(), self.value(x)
 
 
-def as_input(obs: np.ndarray) -> torch.Tensor:
-    """uint8[N, ...] -> float[N, features] in [0, 1]. The arrays are writable views of the
-    reply, so torch takes them without a copy or a warning."""
-    return torch.from_numpy(obs).reshape(obs.shape[0], -1).float().div_(255.0)
+def as_input(obs: np.ndarray, kinds: int) -> torch.Tensor:
+    """uint8[N, ...] -> float[N, features]: each cell kind one-hot (``kinds`` of them), or
+    grey levels / 255 when ``kinds`` is 0. The arrays are writable views of the reply, so
+    torch takes them without a copy or a warning."""
+    x = torch.from_numpy(obs).reshape(obs.shape[0], -1)
+    if kinds:
+        return nn.functional.one_hot(x.long(), kinds).reshape(obs.shape[0], -1).float()
+    return x.float().div_(255.0)
 
 
-def evaluate(args: argparse.Namespace, policy) -> Dict[str, float]:
+def evaluate(args: argparse.Namespace, policy: Callable[[np.ndarray], np.ndarray]
+             ) -> Dict[str, float]:
     """One episode on each held-out map (copy i: seed eval_seed + i); the mean metrics."""
     n = args.eval_episodes
     with SvcVectorEnv(args.address, n, seed=args.eval_seed, autoreset_mode="same_step",
@@ -152,7 +162,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     envs = SvcVectorEnv(args.address, args.num_envs, seed=args.seed,
                         autoreset_mode="same_step", **env_config(args))
     n, t_max = args.num_envs, args.num_steps
-    obs_size = int(np.prod(envs.single_observation_space.shape))
+    # Cell kinds 0 .. observation_high (svc_client.CELL_KINDS), or grey levels.
+    kinds = int(envs.server_spec.observation_high) + 1 if args.observation == "cells" else 0
+    obs_size = int(np.prod(envs.single_observation_space.shape)) * max(kinds, 1)
     agent = Agent(obs_size, int(envs.single_action_space.n), args.hidden)
     optimizer = torch.optim.Adam(agent.parameters(), lr=args.lr, eps=1e-5)
 
@@ -165,7 +177,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     values = torch.zeros((t_max, n))
 
     obs, _ = envs.reset(seed=args.seed)
-    next_obs, next_done = as_input(obs), torch.zeros(n)
+    next_obs, next_done = as_input(obs, kinds), torch.zeros(n)
     updates = max(1, args.total_steps // (n * t_max))
     curve: List[Dict[str, float]] = []
     steps, start = 0, time.monotonic()
@@ -180,8 +192,8 @@ def main(argv: Optional[List[str]] = None) -> int:
             actions[t], log_probs[t], values[t] = action, log_prob, value
             obs, reward, terminated, truncated, infos = envs.step(action.numpy())
             done = terminated | truncated
-            rewards[t] = torch.from_numpy(reward)
-            next_obs, next_done = as_input(obs), torch.from_numpy(done.astype(np.float32))
+            rewards[t] = torch.from_numpy(reward) * args.reward_scale
+            next_obs, next_done = as_input(obs, kinds), torch.from_numpy(done.astype(np.float32))
             if done.any():
                 ended += infos["final_info"]["dirt_cleaned"][done].tolist()
         steps += n * t_max
@@ -234,7 +246,7 @@ def main(argv: Optional[List[str]] = None) -> int:
 
     def learned_policy(obs: np.ndarray) -> np.ndarray:
         with torch.no_grad():
-            return agent.act(as_input(obs))[0].numpy()
+            return agent.act(as_input(obs, kinds))[0].numpy()
 
     walker = np.random.default_rng(args.eval_seed)
     learned = evaluate(args, learned_policy)

@@ -2,7 +2,7 @@
 find_package(cppzmq REQUIRED)
 if(TARGET svc-server)
   add_executable(client_tests client_test.cc vector_env_test.cc config_field_test.cc
-    memory_observation_test.cc response_reader_test.cc)
+    memory_observation_test.cc response_reader_test.cc reset_seeds_test.cc)
   target_link_libraries(client_tests
     PRIVATE svc_client svc_server_process svc_sim Catch2::Catch2WithMain svc_warnings)
   # The reply reader is the library's own, not in its public headers.

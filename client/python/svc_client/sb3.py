@@ -21,6 +21,9 @@ every copy shares (spaces, ``render_mode``, ``server_spec``, ...), ``env_method`
 ``render``, ``reset`` and ``get_wrapper_attr``, and anything else - ``set_attr`` included -
 is an ``AttributeError`` saying why.
 
+``OneHotCells`` is a features extractor for ``observation="cells"``: the kinds are
+categories, so a policy learns from them one-hot far sooner than from their numbers.
+
 Importing this module needs Stable-Baselines3 (and so Gymnasium and PyTorch); importing
 ``svc_client`` does not.
 """
@@ -35,6 +38,8 @@ import numpy as np
 
 try:
     import gymnasium
+    import torch
+    from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
     from stable_baselines3.common.vec_env.base_vec_env import (VecEnv, VecEnvIndices,
                                                                VecEnvObs, VecEnvStepReturn)
 except ImportError as _exc:  # pragma: no cover - depends on the machine
@@ -53,7 +58,7 @@ from .handle import RemoteHandle, seed_or_random
 from .transport import DEFAULT_ADDRESS, Connection, PendingCall
 from .vocabulary import INFO_KEYS
 
-__all__ = ["SvcVecEnv"]
+__all__ = ["SvcVecEnv", "OneHotCells"]
 
 #: What ``get_attr`` serves: attributes every copy of the handle shares.
 SHARED_ATTRIBUTES = ("render_mode", "observation_space", "action_space", "metadata",
@@ -280,6 +285,22 @@ class SvcVecEnv(VecEnv):
                 self._connection.close()
         except Exception:
             pass
+
+
+class OneHotCells(BaseFeaturesExtractor):
+    """Each cell kind of an ``observation="cells"`` observation one-hot, flattened:
+    ``PPO("MlpPolicy", venv, policy_kwargs=dict(features_extractor_class=OneHotCells))``.
+    The number of kinds is the observation space's high + 1 (CELL_ROBOT + 1 = 6)."""
+
+    def __init__(self, observation_space: gymnasium.spaces.Box) -> None:
+        kinds = int(np.max(observation_space.high)) + 1
+        super().__init__(observation_space, int(np.prod(observation_space.shape)) * kinds)
+        self.kinds = kinds
+
+    def forward(self, observations: "torch.Tensor") -> "torch.Tensor":
+        # SB3 hands a non-image Box over as floats: the kinds' numbers, exactly.
+        kinds = torch.nn.functional.one_hot(observations.long(), self.kinds)
+        return kinds.flatten(1).float()
 
 
 def _info_dicts(arrays: Dict[str, np.ndarray], step: bool) -> List[Dict[str, Any]]:

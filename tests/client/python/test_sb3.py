@@ -30,7 +30,7 @@ try:
 except ImportError as exc:  # pragma: no cover - depends on the machine
     _MISSING = str(exc)
 
-from svc_client import SvcEnv, UnimplementedError
+from svc_client import SvcEnv
 
 from svc_testing import SPEC_INFO_KEYS, ModuleServer
 
@@ -237,14 +237,26 @@ class ConventionsTest(unittest.TestCase):
             SvcVecEnv(address(), 2, hieght=3)
 
     def test_importing_svc_client_needs_neither_sb3_nor_torch(self) -> None:
-        code = ("import sys, svc_client; "
-                "assert 'stable_baselines3' not in sys.modules, 'sb3 imported'; "
-                "assert 'torch' not in sys.modules, 'torch imported'; "
-                "import svc_client.sb3; assert 'torch' in sys.modules")
+        # A fresh process, also because PyTorch warns about a non-writable array only once
+        # per process: here no earlier test can have taken that warning first.
+        code = "\n".join([
+            "import sys, warnings, svc_client",
+            "assert 'stable_baselines3' not in sys.modules, 'sb3 imported'",
+            "assert 'torch' not in sys.modules, 'torch imported'",
+            "import torch, numpy as np",
+            "from svc_client.sb3 import SvcVecEnv",
+            "warnings.simplefilter('error')",
+            f"venv = SvcVecEnv({address()!r}, 2, seed=9, height=10, width=10, max_steps=2)",
+            "torch.as_tensor(venv.reset())",
+            "for _ in range(3):",
+            "    obs, _, dones, infos = venv.step(np.array([4, 0]))",
+            "    torch.as_tensor(obs)",
+            "    [torch.as_tensor(i['terminal_observation']) for i in infos if 'terminal_observation' in i]",
+            "venv.close()",
+        ])
         done = subprocess.run([sys.executable, "-c", code], env=dict(os.environ),
                               capture_output=True, text=True, timeout=120)
         self.assertEqual(done.returncode, 0, done.stderr)
-
 
 if __name__ == "__main__":
     unittest.main()

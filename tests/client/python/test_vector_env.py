@@ -6,9 +6,11 @@ import unittest
 
 import numpy as np
 
-from svc_client import FailedPreconditionError, InvalidArgumentError, SvcEnv, SvcVectorEnv
+from svc_client import (FailedPreconditionError, InvalidArgumentError, SvcEnv, SvcVectorEnv,
+                        UnimplementedError)
+from svc_client._proto import pb
 
-from svc_testing import SPEC_INFO_KEYS, ModuleServer
+from svc_testing import SPEC_INFO_KEYS, FakePeer, ModuleServer, hello_reply
 
 SERVER = ModuleServer()
 setUpModule, tearDownModule = SERVER.start, SERVER.stop
@@ -83,10 +85,119 @@ class ShapesTest(unittest.TestCase):
             assert frames is not None
             self.assertEqual([f.shape for f in frames], [(24, 48, 3)] * 2)
 
+    def test_arrays_are_writable_and_never_overwritten_by_a_later_step(self) -> None:
+        with SvcVectorEnv(address(), 2, seed=8, autoreset_mode="same_step", **SHORT) as envs:
+            obs, infos = envs.reset()
+            kept = obs.copy()
+            new_obs, rewards, terminated, truncated, infos = envs.step([STOP, UP])
+            for name, array in (("obs", obs), ("step obs", new_obs), ("rewards", rewards),
+                                ("terminated", terminated), ("cleaned", infos["cleaned"]),
+                                ("final_obs", infos["final_obs"][0])):
+                self.assertTrue(array.flags.writeable, name)
+            np.testing.assert_array_equal(obs, kept, "the reset's arrays are the reset's")
+            obs[:] = 0  # ours: writing it changes nothing the client holds
+            again, *_ = envs.step([UP, UP])
+            self.assertTrue(again.any())
+
     def test_close_twice(self) -> None:
         envs = SvcVectorEnv(address(), 2, seed=1, height=12, width=12)
         envs.close()
         envs.close()
+
+
+class PerCopySeedsTest(unittest.TestCase):
+    """reset(seed=[s0, s1, ...]), Gymnasium's per-copy seeds (ResetRequest.seeds)."""
+
+    @staticmethod
+    def alone(seed: int, **config: object) -> tuple:
+        """The first view and the whole map (render) of a fresh single env with ``seed``."""
+        with SvcEnv(address(), seed=seed + 1, render_mode="rgb_array", cell_px=1,
+                    **config) as env:
+            obs, info = env.reset(seed=seed)
+            return obs, env.render(), info
+
+    def test_each_copy_shows_the_map_of_its_own_seed(self) -> None:
+        seeds = [31, 4, 2**40 + 3, 31]
+        with SvcVectorEnv(address(), 4, seed=1, render_mode="rgb_array", cell_px=1,
+                          height=12, width=12) as envs:
+            obs, infos = envs.reset(seed=seeds)
+            pictures = envs.render()
+            assert pictures is not None
+            for i, s in enumerate(seeds):
+                view, picture, info = self.alone(s, height=12, width=12)
+                np.testing.assert_array_equal(obs[i], view, f"copy {i}")
+                np.testing.assert_array_equal(pictures[i], picture, f"copy {i}")
+                self.assertEqual(infos["initial_dirt"][i], info["initial_dirt"])
+            # numpy integers too, and an int still means seed + i.
+            obs2, _ = envs.reset(seed=np.array(seeds, dtype=np.uint64))
+            np.testing.assert_array_equal(obs2, obs)
+            obs3, _ = envs.reset(seed=4)
+            np.testing.assert_array_equal(obs3[0], obs[1])
+
+    def test_with_a_mask_only_the_masked_copies_take_their_seeds(self) -> None:
+        with SvcVectorEnv(address(), 3, seed=2, autoreset_mode="disabled", render_mode="rgb_array",
+                          cell_px=1, height=12, width=12) as envs:
+            envs.reset()
+            kept = envs.render()
+            assert kept is not None
+            obs, infos = envs.reset(seed=[None, 600, 7], options={"reset_mask": np.array(
+                [False, True, False])})
+            np.testing.assert_array_equal(obs[1], self.alone(600, height=12, width=12)[0])
+            pictures = envs.render()
+            assert pictures is not None
+            np.testing.assert_array_equal(pictures[0], kept[0], "copy 0 was not reset")
+            np.testing.assert_array_equal(pictures[2], kept[2], "copy 2 was not reset")
+            # None in the list: that copy is reset, not re-seeded (its own random stream).
+            obs, _ = envs.reset(seed=[700, None, 701])
+            np.testing.assert_array_equal(obs[0], self.alone(700, height=12, width=12)[0])
+            np.testing.assert_array_equal(obs[2], self.alone(701, height=12, width=12)[0])
+
+    def test_wrong_counts_are_invalid_argument_naming_the_field(self) -> None:
+        with SvcVectorEnv(address(), 3, seed=3, height=12, width=12) as envs:
+            obs, _ = envs.reset()
+            with self.assertRaises(InvalidArgumentError) as caught:
+                envs.reset(seed=[1, 2])
+            self.assertEqual(caught.exception.field, "seed")
+            # The server's own check, sent past the client's: INVALID_ARGUMENT "seeds".
+            handle = envs.handle
+            request = pb.Request(reset=pb.ResetRequest(handle=handle, seeds=[1, 2]))
+            with self.assertRaises(InvalidArgumentError) as caught:
+                envs.connection.call(request, "reset")
+            self.assertEqual((caught.exception.code, caught.exception.field),
+                             ("INVALID_ARGUMENT", "seeds"))
+            request = pb.Request(reset=pb.ResetRequest(handle=handle, seed=5, seeds=[1, 2, 3]))
+            with self.assertRaises(InvalidArgumentError) as caught:
+                envs.connection.call(request, "reset")
+            self.assertEqual(caught.exception.field, "seeds")
+            with self.assertRaises(InvalidArgumentError):
+                envs.reset(seed=[1, -2, 3])
+            obs2, *_ = envs.step([0, 0, 0])  # nothing was reset: the copies go on
+            self.assertEqual(obs2.shape, obs.shape)
+
+    def test_a_server_that_ignores_the_seeds_is_unimplemented_not_silent(self) -> None:
+        # A server older than ResetRequest.seeds parses the request, ignores the field and
+        # answers a plain reset: the client must not take those maps for the seeds' ones.
+        spec = pb.EnvSpec(observation_shape=[1, 1, 1], observation_dtype=pb.DTYPE_UINT8,
+                          num_actions=5, num_copies=2)
+
+        def old_server(request: pb.Request) -> list:
+            which = request.WhichOneof("payload")
+            if which == "hello":
+                return [hello_reply(request)]
+            if which == "make":
+                return [pb.Response(request_id=request.request_id,
+                                    make=pb.MakeResponse(handle=1, spec=spec))]
+            if which == "reset":
+                batch = pb.Batch(num_copies=2, observations=bytes(2))
+                return [pb.Response(request_id=request.request_id,
+                                    reset=pb.ResetResponse(batch=batch))]
+            return [pb.Response(request_id=request.request_id, close=pb.CloseResponse())]
+
+        with FakePeer(old_server) as peer, SvcVectorEnv(peer.address, 2, seed=1) as envs:
+            envs.reset(seed=5)  # seed + i: every server knows it
+            with self.assertRaises(UnimplementedError) as caught:
+                envs.reset(seed=[5, 9])
+            self.assertEqual(caught.exception.field, "seeds")
 
 
 class AutoresetTest(unittest.TestCase):

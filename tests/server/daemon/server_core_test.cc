@@ -228,6 +228,95 @@ TEST_CASE("reset and step give the bytes of an in-process VectorEnv, on one thre
   }
 }
 
+// ResetRequest.seeds: what a copy reset with seed s shows is the whole map (its render) and
+// the view of a one-copy handle reset with seed s.
+namespace {
+
+v1::Response reset_seeds(Core& c, std::uint64_t h, const std::vector<std::uint64_t>& seeds,
+                         const std::vector<std::uint32_t>& copies = {}) {
+  v1::Request r;
+  r.set_request_id(++c.id);
+  r.mutable_reset()->set_handle(h);
+  for (std::uint64_t s : seeds) r.mutable_reset()->add_seeds(s);
+  for (std::uint32_t k : copies) r.mutable_reset()->add_copies(k);
+  return c.send(r);
+}
+
+std::string picture(Core& c, std::uint64_t h, std::uint32_t copy) {
+  v1::Request r;
+  r.set_request_id(++c.id);
+  r.mutable_render()->set_handle(h);
+  r.mutable_render()->set_copy(copy);
+  r.mutable_render()->set_format(v1::RENDER_FORMAT_RGB);
+  const v1::Response response = c.send(r);
+  REQUIRE(response.has_render());
+  return response.render().data();
+}
+
+// Copy `copy` of `h` against a fresh one-copy handle reset with `seed`.
+void require_seeded(Core& c, std::uint64_t h, std::uint32_t copy, std::uint64_t seed,
+                    const v1::Batch& batch) {
+  const std::uint64_t single = c.make(small_config(), 1, seed + 1000);
+  v1::Request r;
+  r.set_request_id(++c.id);
+  r.mutable_reset()->set_handle(single);
+  r.mutable_reset()->set_seed(seed);
+  const v1::Response alone = c.send(r);
+  REQUIRE(alone.has_reset());
+  const std::size_t size = alone.reset().batch().observations().size();
+  CAPTURE(copy, seed);
+  CHECK(batch.observations().substr(copy * size, size) == alone.reset().batch().observations());
+  CHECK(batch.infos().initial_dirt(int(copy)) == alone.reset().batch().infos().initial_dirt(0));
+  CHECK(picture(c, h, copy) == picture(c, single, 0));
+}
+
+}  // namespace
+
+TEST_CASE("per-copy seeds: each copy shows the map its own seed gives a fresh handle") {
+  Core c;
+  const std::uint64_t h = c.make(small_config(), 4, 77);
+  const std::vector<std::uint64_t> seeds = {50, 7, 123456789, ~std::uint64_t{0}};
+  const v1::Response all = reset_seeds(c, h, seeds);
+  REQUIRE(all.has_reset());
+  CHECK(all.reset().seeds_applied());
+  for (std::uint32_t i = 0; i < 4; ++i) require_seeded(c, h, i, seeds[i], all.reset().batch());
+
+  // With `copies`, one seed per entry; the other copies go on as they were.
+  const std::string copy1 = picture(c, h, 1), copy3 = picture(c, h, 3);
+  const v1::Response some = reset_seeds(c, h, {9, 10}, {2, 0});
+  REQUIRE(some.has_reset());
+  require_seeded(c, h, 2, 9, some.reset().batch());
+  require_seeded(c, h, 0, 10, some.reset().batch());
+  CHECK(picture(c, h, 1) == copy1);
+  CHECK(picture(c, h, 3) == copy3);
+  CHECK_FALSE(c.reset(h).reset().seeds_applied());  // no seeds, none applied
+}
+
+TEST_CASE(
+    "per-copy seeds of the wrong count, or with seed, are INVALID_ARGUMENT and change nothing") {
+  Core c;
+  const std::uint64_t h = c.make(small_config(), 3, 5);
+  REQUIRE(c.reset(h).has_reset());
+  const auto pictures = [&] {
+    return std::vector<std::string>{picture(c, h, 0), picture(c, h, 1), picture(c, h, 2)};
+  };
+  const std::vector<std::string> before = pictures();
+  require_error(reset_seeds(c, h, {1, 2}), v1::Error::INVALID_ARGUMENT, "seeds");
+  require_error(reset_seeds(c, h, {1, 2, 3, 4}), v1::Error::INVALID_ARGUMENT, "seeds");
+  require_error(reset_seeds(c, h, {1, 2}, {0}), v1::Error::INVALID_ARGUMENT, "seeds");
+  v1::Request both;
+  both.mutable_reset()->set_handle(h);
+  both.mutable_reset()->set_seed(4);
+  both.mutable_reset()->add_seeds(1);
+  both.mutable_reset()->add_seeds(2);
+  both.mutable_reset()->add_seeds(3);
+  require_error(c.send(both), v1::Error::INVALID_ARGUMENT, "seeds");
+  // A bad copy index after good ones: nothing reset, not even the good ones.
+  require_error(reset_seeds(c, h, {1, 2}, {0, 3}), v1::Error::NOT_FOUND, "copies[1]");
+  CHECK(pictures() == before);
+  CHECK(c.ping_ok());
+}
+
 TEST_CASE("stepping before the first reset is FAILED_PRECONDITION") {
   Core c;
   const std::uint64_t h = c.make(small_config());
