@@ -31,12 +31,17 @@ from typing import Any, Callable, Dict, Iterator, List, Optional, Tuple
 
 import numpy as np
 
-from svc_client import Connection, SvcEnv, SvcTimeout, SvcVectorEnv, wire
-from svc_client._proto import pb
-from svc_client.batch import decode_batch
-
 REPO = Path(__file__).resolve().parents[2]
 VENDOR = REPO.parent / "shared" / "vendor"
+# The vendored Stable-Baselines3 and Gymnasium (for (c)), when they are beside the checkout:
+# on the path before svc_client is imported, so that SvcEnv is a gymnasium.Env.
+for _name in ("stable-baselines3-2.4.1", "gymnasium-1.3.0"):
+    if (VENDOR / _name).is_dir() and str(VENDOR / _name) not in sys.path:
+        sys.path.append(str(VENDOR / _name))
+
+from svc_client import Connection, SvcEnv, SvcTimeout, SvcVectorEnv, wire  # noqa: E402
+from svc_client._proto import pb  # noqa: E402
+from svc_client.batch import decode_batch  # noqa: E402
 # The SB3 section's task: the learning tests' small maps with bumps (long episodes).
 SB3_TASK = dict(height=12, width=12, max_steps=200, collision="bump")
 
@@ -307,10 +312,6 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument("--no-sb3", action="store_true", help="skip (c)")
     args = parser.parse_args(argv)
     build = Path(args.build)
-    if not args.no_sb3:  # the vendored SB3 and Gymnasium, when they are beside the checkout
-        for name in ("stable-baselines3-2.4.1", "gymnasium-1.3.0"):
-            if (VENDOR / name).is_dir() and str(VENDOR / name) not in sys.path:
-                sys.path.append(str(VENDOR / name))
     print(f"client_bench: load average {load_average()}, {os.cpu_count()} CPUs", flush=True)
     result: Dict[str, Any] = {"load_average_start": load_average()}
     with server(build / "server" / "daemon" / "svc-server") as address:

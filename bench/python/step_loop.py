@@ -15,7 +15,7 @@ import argparse
 
 import numpy as np
 
-from svc_client import SvcVectorEnv, wire
+from svc_client import SvcVectorEnv
 
 
 def main() -> int:
@@ -26,6 +26,8 @@ def main() -> int:
     parser.add_argument("--protobuf", action="store_true")
     args = parser.parse_args()
     if args.protobuf:
+        from svc_client import wire
+
         def refuse(*_: object) -> None:
             raise wire.WireFormatError("protobuf's parser asked for")
         wire.read_batch_payload = refuse

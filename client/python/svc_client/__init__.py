@@ -9,6 +9,8 @@ Needs Debian's python3-zmq, python3-protobuf and python3-numpy, and the generate
 ``svc.v1.svc_pb2`` beside this package: ``pip install --no-build-isolation ./client/python``
 generates it, and so does the CMake build, into ``<build>/python``. With gymnasium
 installed, importing this package registers ``"svc/SmartVacuum-v1"`` (``ENV_ID``).
+``svc_client.sb3.SvcVecEnv`` is a Stable-Baselines3 VecEnv (importing it needs SB3 and
+PyTorch; importing this package does not).
 """
 
 import importlib as _importlib

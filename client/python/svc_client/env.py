@@ -42,7 +42,7 @@ class SvcEnv(_EnvBase):  # type: ignore[misc, valid-type]
     CurveZMQ keys (``CurveKeys.from_files(...)``) for a server that requires them.
 
     Stepping an episode that has ended is an error (FailedPreconditionError): call reset().
-    Observations are read-only views of the server's reply; copy them to write.
+    Observations are writable arrays, views of the server's reply (no copy; never reused).
     """
 
     metadata: Dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 10}

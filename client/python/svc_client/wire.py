@@ -139,7 +139,7 @@ def read_head(buf: Any) -> Tuple[int, int, int, int]:
 
 
 def decode_varints(data: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-    """Packed varints (a contiguous uint8 array) -> their values (uint32: what protobuf
+    """Packed varints (a uint8 array) -> their values (uint32: what protobuf
     keeps of a uint32 field's longer varint) and the index of each one's last byte.
 
     Vectorised over the bytes: numpy's cost is per call (some 10 k instructions), so a
@@ -220,9 +220,9 @@ class _Reader:
                 out[name] = _fit(values[start:stop], count)
                 start = stop
         if doubles:
-            whole = np.concatenate([data[at:at + size] for _, at, size in doubles])
-            if whole.size % 8:
+            if any(size % 8 for _, _, size in doubles):
                 raise WireFormatError("packed doubles of a length not a multiple of 8")
+            whole = np.concatenate([data[at:at + size] for _, at, size in doubles])
             values = whole.view(_LITTLE_ENDIAN[_DOUBLE])
             start = 0
             for name, _, size in doubles:

@@ -114,6 +114,17 @@ class FastReaderTest(unittest.TestCase):
         self.assert_same(fields, message)
         np.testing.assert_array_equal(fields["rewards"], np.zeros(3, np.float32))
 
+    def test_metrics_of_other_lengths_read_as_protobuf_reads_them(self) -> None:
+        # Not what the server sends, but valid protobuf: a metric with fewer entries than
+        # copies reads as zeros past its end, one with more is cut, as decode_batch does.
+        message = batch(4)
+        del message.infos.steps[2:]
+        message.infos.cleaned.append(2**20)
+        del message.infos.coverage[1:]
+        message.infos.ClearField("heavy_entries")
+        _, _, fields, _ = fast(pb.Response(request_id=1, step=pb.StepResponse(batch=message)))
+        self.assert_same(fields, message)
+
     def test_what_it_does_not_read_is_refused_not_misread(self) -> None:
         # An unpacked repeated field (legal protobuf, never written by the server).
         unpacked = bytes([0x08, 2, 0x12, 36]) + bytes(36) + bytes([0x20, 1, 0x20, 0])
