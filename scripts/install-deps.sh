@@ -30,14 +30,17 @@ PYTHON_PACKAGES=(
 )
 # pip install --no-build-isolation ./client/python into a venv (tests/client/python/test_install.py);
 # Gymnasium's check_env (test_gymnasium.py, vendored Gymnasium) imports cloudpickle; the
-# compose check (tests/docker/test_compose.py) parses YAML; the vendored Stable-Baselines3
-# (svc_client.sb3's tests) and the PyTorch example (client_examples/python/ppo_torch.py)
-# need PyTorch and pandas.
+# compose check (tests/docker/test_compose.py) parses YAML; compare_agents --cluster runs on
+# Dask distributed (its scheduler and workers), and its test (tests/scripts/
+# test_compare_cluster.py) watches the workers' processes with psutil; the vendored
+# Stable-Baselines3 (svc_client.sb3's tests) and the PyTorch example
+# (client_examples/python/ppo_torch.py) need PyTorch and pandas.
 PYTHON_DEV_PACKAGES=(
   python3-venv python3-pip python3-setuptools python3-cloudpickle python3-typing-extensions
-  python3-yaml python3-torch python3-pandas
+  python3-yaml python3-distributed python3-psutil python3-torch python3-pandas
 )
-# scripts/container-check.sh runs the image's programs under an emulated Haswell and Nehalem.
+# scripts/container-check.sh runs the image's programs under an emulated Haswell and Nehalem,
+# and tests/agent/cli/isa_test.cc trains under an emulated Haswell.
 CONTAINER_CHECK_PACKAGES=(
   qemu-user
 )
@@ -46,12 +49,18 @@ CONTAINER_CHECK_PACKAGES=(
 PROFILE_PACKAGES=(
   valgrind
 )
+# The metrics tests (tests/server/daemon/metrics_test.cc) check svc-server's /metrics page and
+# docs/operations.md's scrape config with promtool, from Debian's Prometheus (nothing is started).
+METRICS_TEST_PACKAGES=(
+  prometheus
+)
 
 case "${1:-all}" in
   build) PACKAGES=("${BUILD_PACKAGES[@]}") ;;
   server) PACKAGES=("${SERVER_LIBRARIES[@]}") ;;
   runtime) PACKAGES=("${SERVER_LIBRARIES[@]}" "${AGENT_LIBRARIES[@]}" "${PYTHON_PACKAGES[@]}") ;;
-  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}" "${PYTHON_DEV_PACKAGES[@]}") ;;
+  all) PACKAGES=("${BUILD_PACKAGES[@]}" "${PYTHON_PACKAGES[@]}" "${PYTHON_DEV_PACKAGES[@]}"
+    "${CONTAINER_CHECK_PACKAGES[@]}" "${METRICS_TEST_PACKAGES[@]}") ;;
   container-check) PACKAGES=("${CONTAINER_CHECK_PACKAGES[@]}") ;;
   profile) PACKAGES=("${PROFILE_PACKAGES[@]}") ;;
   *) echo "usage: $0 [all|build|server|runtime|container-check|profile]" >&2; exit 2 ;;
