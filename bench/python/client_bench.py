@@ -6,7 +6,8 @@
 (a) batched steps: SvcVectorEnv against the C++ client (bench/python/client_rate) on the
     same server, N copies a request, their windows taken in turn so that the machine's load
     hits both alike; also the Python client through protobuf's parser (the path before
-    svc_client.wire), in the same windows;
+    svc_client.wire) and with numpy decoding the metrics (no _infos_reader.so), in the same
+    windows;
 (b) where a Python step's time goes at 256 copies: sending, waiting for the reply, reading
     it (svc_client.wire, and protobuf's parser on the same bytes), shaping Gymnasium's infos;
 (c) with Stable-Baselines3 (when importable; ../shared/vendor beside the checkout): SvcVecEnv
@@ -136,6 +137,17 @@ def protobuf_parser() -> Iterator[None]:
         wire.read_batch_payload = fast
 
 
+@contextmanager
+def numpy_infos_reader() -> Iterator[None]:
+    """svc_client.wire with the metrics decoded by numpy (no compiled _infos_reader.so)."""
+    compiled = wire.infos_reader
+    wire.infos_reader = None
+    try:
+        yield
+    finally:
+        wire.infos_reader = compiled
+
+
 def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
             windows: int) -> List[Dict[str, float]]:
     rows = []
@@ -149,11 +161,14 @@ def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
             envs.step(actions[k & 7])
 
         runs: Dict[str, List[Tuple[float, float]]] = {"cpp": [], "python": [],
+                                                      "python_numpy": [],
                                                       "python_protobuf": []}
         try:
             for _ in range(windows):
                 runs["cpp"].append(cpp.window(seconds))
                 runs["python"].append(window(py_step, seconds, n))
+                with numpy_infos_reader():
+                    runs["python_numpy"].append(window(py_step, seconds, n))
                 with protobuf_parser():
                     runs["python_protobuf"].append(window(py_step, seconds, n))
         finally:
@@ -163,7 +178,7 @@ def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
         # Each round's windows back to back see about the same load: their ratio, the
         # median over the rounds, is steadier than a ratio of bests taken apart.
         paired = {key: float(np.median([p[0] / c[0] for p, c in zip(runs[key], runs["cpp"])]))
-                  for key in ("python", "python_protobuf")}
+                  for key in ("python", "python_numpy", "python_protobuf")}
         row = {"copies": n, "cpp_steps_per_s": best["cpp"][0],
                "python_steps_per_s": best["python"][0],
                "python_protobuf_steps_per_s": best["python_protobuf"][0],
@@ -171,6 +186,10 @@ def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
                "python_protobuf_over_cpp": best["python_protobuf"][0] / best["cpp"][0],
                "python_over_cpp_median_round": paired["python"],
                "python_protobuf_over_cpp_median_round": paired["python_protobuf"],
+               "python_numpy_steps_per_s": best["python_numpy"][0],
+               "python_numpy_over_cpp": best["python_numpy"][0] / best["cpp"][0],
+               "python_numpy_over_cpp_median_round": paired["python_numpy"],
+               "cpu_us_per_request_python_numpy": best["python_numpy"][1],
                "cpu_us_per_request_cpp": best["cpp"][1],
                "cpu_us_per_request_python": best["python"][1],
                "cpu_us_per_request_python_protobuf": best["python_protobuf"][1]}
@@ -182,6 +201,10 @@ def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
               f"{row['python_protobuf_over_cpp_median_round']:.2f}x; client CPU us/request: C++ "
               f"{row['cpu_us_per_request_cpp']:.0f}, Python {row['cpu_us_per_request_python']:.0f}"
               f", via protobuf {row['cpu_us_per_request_python_protobuf']:.0f}", flush=True)
+        print(f"    Python with numpy's metrics reader (no _infos_reader.so) "
+              f"{row['python_numpy_steps_per_s']:10.0f} ({row['python_numpy_over_cpp']:.2f}x, "
+              f"median round {row['python_numpy_over_cpp_median_round']:.2f}x, client CPU "
+              f"{row['cpu_us_per_request_python_numpy']:.0f} us/request)", flush=True)
         rows.append(row)
     return rows
 

@@ -31,3 +31,17 @@ install(DIRECTORY ${SVC_PYTHON_DIR}/svc_client ${SVC_PYTHON_DIR}/svc
   COMPONENT python
   FILES_MATCHING PATTERN "*.py"
   PATTERN "__pycache__" EXCLUDE)
+
+# svc_client.wire's compiled Infos reader (_infos_reader.c), loaded with ctypes: a plain
+# shared object beside the package, no Python headers. Without it the reader uses numpy.
+enable_language(C)
+add_library(svc_infos_reader MODULE svc_client/_infos_reader.c)
+target_link_libraries(svc_infos_reader PRIVATE svc_warnings)
+set_target_properties(svc_infos_reader PROPERTIES
+  PREFIX "" OUTPUT_NAME "_infos_reader" SUFFIX ".so"
+  C_STANDARD 11 C_STANDARD_REQUIRED ON
+  LIBRARY_OUTPUT_DIRECTORY ${SVC_PYTHON_DIR}/svc_client)
+add_dependencies(svc_client_python svc_infos_reader)
+install(TARGETS svc_infos_reader
+  LIBRARY DESTINATION ${SVC_PYTHON_INSTALL_DIR}/svc_client
+  COMPONENT python)

@@ -21,9 +21,12 @@ descriptors.
 
 from __future__ import annotations
 
+import ctypes
 import itertools
 import math
-from typing import Any, Dict, List, Sequence, Tuple
+import os
+import sys
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -183,6 +186,56 @@ def _decode_long_varints(data: np.ndarray, ends: np.ndarray) -> np.ndarray:
     return np.add.reduceat(low << shifts.astype(np.uint64), starts).astype(np.uint32)
 
 
+_INT_METRICS = tuple((number, name) for number, (name, dtype) in _METRIC_FIELDS.items()
+                     if dtype != _DOUBLE)
+_DOUBLE_METRICS = tuple((number, name) for number, (name, dtype) in _METRIC_FIELDS.items()
+                        if dtype == _DOUBLE)
+InfosReader = Callable[[np.ndarray, int, int, int], Optional[Dict[str, np.ndarray]]]
+
+
+def _load_infos_reader() -> Optional[InfosReader]:
+    """The compiled Infos reader (_infos_reader.c, built beside this file), or None: then
+    the numpy path reads the metrics, with the same result (test_wire checks both)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "_infos_reader.so")
+    if sys.byteorder != "little" or not os.path.exists(path):  # it copies doubles as they are
+        return None
+    try:
+        read = ctypes.CDLL(path).svc_read_infos
+    except (OSError, AttributeError):
+        return None
+    read.restype = ctypes.c_int
+    read.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_size_t, ctypes.c_void_p,
+                     ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p, ctypes.c_void_p]
+    size = max(_METRIC_FIELDS) + 1
+    kinds = np.zeros(size, dtype=np.uint8)
+    rows = np.zeros(size, dtype=np.uint8)
+    for row, (number, _) in enumerate(_INT_METRICS):
+        kinds[number], rows[number] = 1, row
+    for row, (number, _) in enumerate(_DOUBLE_METRICS):
+        kinds[number], rows[number] = 2, row
+    tables = (kinds.ctypes.data, rows.ctypes.data, size)
+    int_names = [name for _, name in _INT_METRICS]
+    double_names = [name for _, name in _DOUBLE_METRICS]
+
+    def infos(data: np.ndarray, offset: int, length: int,
+              count: int) -> Optional[Dict[str, np.ndarray]]:
+        ints = np.zeros((len(int_names), count), dtype=np.uint32)
+        doubles = np.zeros((len(double_names), count), dtype=np.float64)
+        if read(data.ctypes.data + offset, length, count, *tables, ints.ctypes.data,
+                doubles.ctypes.data):
+            return None  # not what the server writes: the numpy path decides
+        rows_by_name = dict(zip(int_names, ints))
+        rows_by_name.update(zip(double_names, doubles))
+        return {name: rows_by_name[name] for name in _METRIC_NAMES}
+
+    infos.tables = (kinds, rows)  # type: ignore[attr-defined]  # kept alive with it
+    return infos
+
+
+# Tests set this to None to check the numpy path against protobuf too.
+infos_reader: Optional[InfosReader] = _load_infos_reader()
+
+
 class _Reader:
     """Arrays out of one received message (``data``: its bytes as a uint8 array)."""
 
@@ -191,6 +244,10 @@ class _Reader:
         self.buf = buf
 
     def infos(self, offset: int, length: int, count: int) -> Dict[str, np.ndarray]:
+        if infos_reader is not None and length:
+            read = infos_reader(self.data, offset, length, count)
+            if read is not None:
+                return read
         out: Dict[str, np.ndarray] = dict.fromkeys(_METRIC_NAMES)  # type: ignore[arg-type]
         integers: List[Tuple[str, int, int]] = []
         doubles: List[Tuple[str, int, int]] = []

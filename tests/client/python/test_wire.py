@@ -8,6 +8,7 @@ to protobuf) what it does not read, never read it wrong.
 
 from __future__ import annotations
 
+import os
 import unittest
 
 import numpy as np
@@ -15,6 +16,7 @@ import numpy as np
 from svc_client import INFO_KEYS, METRICS
 from svc_client._proto import pb
 from svc_client.batch import decode_batch
+from svc_client import wire
 from svc_client.wire import (RESPONSE_RESET, RESPONSE_STEP, WireFormatError, decode_varints,
                              encode_step, read_batch_payload, read_head)
 
@@ -175,6 +177,49 @@ class FastReaderTest(unittest.TestCase):
             want = pb.Request(request_id=request_id,
                               step=pb.StepRequest(handle=handle, actions=actions))
             self.assertEqual(encode_step(request_id, handle, actions), want.SerializeToString())
+
+
+class NumpyInfosReaderTest(FastReaderTest):
+    """The same checks with the metrics decoded by numpy, the path taken where the compiled
+    reader (_infos_reader.so) is not built, and for what it declines."""
+
+    def setUp(self) -> None:
+        self.compiled = wire.infos_reader
+        wire.infos_reader = None
+
+    def tearDown(self) -> None:
+        wire.infos_reader = self.compiled
+
+
+class CompiledInfosReaderTest(unittest.TestCase):
+    def test_the_build_tree_has_it(self) -> None:
+        # CMake builds it beside the package: the client must not quietly fall back to numpy.
+        if not os.environ.get("SVC_PYTHON_DIR"):
+            self.skipTest("not run from the CMake build (SVC_PYTHON_DIR unset)")
+        self.assertIsNotNone(wire.infos_reader, "svc_client/_infos_reader.so not loaded")
+
+    def test_declines_what_the_server_does_not_write(self) -> None:
+        if wire.infos_reader is None:
+            self.skipTest("no compiled reader")
+        data = np.frombuffer(bytearray(pb.Infos(cleaned=[1, 2]).SerializeToString() * 2),
+                             dtype=np.uint8)  # the same metric twice
+        self.assertIsNone(wire.infos_reader(data, 0, data.size, 2))
+        cut = np.frombuffer(bytearray(pb.Infos(cleaned=[300]).SerializeToString()[:-1]),
+                            dtype=np.uint8)  # ends inside the field
+        self.assertIsNone(wire.infos_reader(cut, 0, cut.size, 1))
+        odd = bytearray(pb.Infos(coverage=[0.5]).SerializeToString())
+        odd[1] = 7  # a double metric of 7 bytes
+        odd = np.frombuffer(odd[:-1], dtype=np.uint8)
+        self.assertIsNone(wire.infos_reader(odd, 0, odd.size, 1))
+        # What it reads matches protobuf (the other tests), and skips unknown fields.
+        known = pb.Infos(cleaned=[5, 2**31], coverage=[0.25, 1.0]).SerializeToString()
+        unknown = bytes([0xF8, 0x07, 0x05, 0xFA, 0x07, 0x02, 0x01, 0x02])  # fields 127
+        data = np.frombuffer(bytearray(unknown + known), dtype=np.uint8)
+        got = wire.infos_reader(data, 0, data.size, 2)
+        self.assertIsNotNone(got)
+        np.testing.assert_array_equal(got["cleaned"], [5, 2**31])
+        np.testing.assert_array_equal(got["coverage"], [0.25, 1.0])
+        np.testing.assert_array_equal(got["steps"], [0, 0])
 
 
 if __name__ == "__main__":
