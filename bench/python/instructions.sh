@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Instructions a batched step request of COPIES copies costs the Python client (SvcVectorEnv:
-# svc_client.wire's reader, and protobuf's parser as before it), and the C++ client beside
+# svc_client.wire's reader, with its metrics decoded by numpy instead of _infos_reader.so,
+# and protobuf's parser as before it), and the C++ client beside
 # it, counted by callgrind (which the machine's load cannot change, unlike times). Each
 # client runs STEPS and 6 x STEPS requests, differenced, so start-up, imports, make and reset
 # cancel out; the server (not counted) is the same build for all three.
@@ -35,9 +36,11 @@ count() {  # NAME COMMAND...: instructions per request of COMMAND ENDPOINT COPIE
   echo "$(((b - a) / (5 * steps)))"
 }
 py=$(count python /usr/bin/python3 bench/python/step_loop.py)
+np_metrics=$(count numpy /usr/bin/python3 bench/python/step_loop.py --numpy-metrics)
 pb=$(count protobuf /usr/bin/python3 bench/python/step_loop.py --protobuf)
 cpp=$(count cpp "$build/bench/wire/step_loop")
 echo "Python client, svc_client.wire: $py instructions a step request of $copies copies"
+echo "Python client, svc_client.wire, numpy's metrics decode: $np_metrics instructions a step request of $copies copies"
 echo "Python client, protobuf's parser: $pb instructions a step request of $copies copies"
 echo "C++ client (Client::step into a reused Batch): $cpp instructions a step request of $copies copies"
 echo "{\"copies\": $copies, \"python_wire\": $py, \"python_protobuf\": $pb, \"cpp\": $cpp}"

@@ -24,7 +24,13 @@ def main() -> int:
     parser.add_argument("copies", type=int)
     parser.add_argument("steps", type=int)
     parser.add_argument("--protobuf", action="store_true")
+    parser.add_argument("--numpy-metrics", action="store_true",
+                        help="decode the metrics with numpy (no _infos_reader.so)")
     args = parser.parse_args()
+    if args.numpy_metrics:
+        from svc_client import wire
+
+        wire.infos_reader = None
     if args.protobuf:
         from svc_client import wire
 
