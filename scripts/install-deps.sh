@@ -32,10 +32,12 @@ PYTHON_PACKAGES=(
 # Gymnasium's check_env (test_gymnasium.py, vendored Gymnasium) imports cloudpickle; the
 # compose check (tests/docker/test_compose.py) parses YAML; compare_agents --cluster runs on
 # Dask distributed (its scheduler and workers), and its test (tests/scripts/
-# test_compare_cluster.py) watches the workers' processes with psutil.
+# test_compare_cluster.py) watches the workers' processes with psutil; the vendored
+# Stable-Baselines3 (svc_client.sb3's tests) and the PyTorch example
+# (client_examples/python/ppo_torch.py) need PyTorch and pandas.
 PYTHON_DEV_PACKAGES=(
   python3-venv python3-pip python3-setuptools python3-cloudpickle python3-typing-extensions
-  python3-yaml python3-distributed python3-psutil
+  python3-yaml python3-distributed python3-psutil python3-torch python3-pandas
 )
 # scripts/container-check.sh runs the image's programs under an emulated Haswell and Nehalem,
 # and tests/agent/cli/isa_test.cc trains under an emulated Haswell.

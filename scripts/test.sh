@@ -3,7 +3,8 @@
 #   1. the Release build and its whole test suite (ctest),
 #   2. a minute of fuzzing the server's request path (clang, libFuzzer, ASan + UBSan),
 #   3. the test suite again, built with AddressSanitizer and UndefinedBehaviorSanitizer, all
-#      but the learning tests (label `learning`: sanitized, their training budgets take ten
+#      but the learning tests (label `learning`: the agents' and the Python client's
+#      Stable-Baselines3 and PyTorch training; sanitized, their training budgets take ten
 #      times longer, and the same agent code runs sanitized in the agent tests, which train
 #      and evaluate every agent against a real server), the emulated-CPU test (label `isa`:
 #      qemu-user does not run ASan's shadow memory) and the comparison on a Dask cluster
