@@ -40,7 +40,7 @@ std::vector<std::uint8_t> straight_runs(std::size_t n, std::uint64_t seed) {
 }
 
 svc::sim::Config bench_config() {
-  svc::sim::Config config;  // SPEC.md defaults: 100x100 paper map, gray 4x11x11
+  svc::sim::Config config;  // the defaults: 100x100 paper map, gray 4x11x11
   config.collision = svc::sim::Collision::kBump;
   return config;
 }

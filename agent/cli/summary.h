@@ -1,4 +1,5 @@
-// Mean and spread of every SPEC.md episode metric over evaluated episodes.
+// Mean and spread of every episode metric (docs/world.md, Infos and metrics) over evaluated
+// episodes.
 #pragma once
 
 #include <iosfwd>

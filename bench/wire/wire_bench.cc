@@ -285,7 +285,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<int, double>> batched;
   long rss_before = 0, rss_4096 = 0;
   if (throughput) {
-    const v1::EnvConfig config;  // SPEC.md defaults: 100 x 100, 4 x 11 x 11 grey frames
+    const v1::EnvConfig config;  // the defaults: 100 x 100, 4 x 11 x 11 grey frames
     v1::EnvConfig bump;
     bump.set_collision(v1::COLLISION_BUMP);  // long episodes: steps, not resets, are measured
 

@@ -1,4 +1,5 @@
-// The metrics by SPEC.md's names, for code that lists them all (eval's summary and CSV).
+// The metrics by their names (docs/world.md, Infos and metrics), for code that lists them all
+// (eval's summary and CSV).
 #include <stdexcept>
 #include <string>
 

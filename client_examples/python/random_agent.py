@@ -3,7 +3,8 @@
 
     PYTHONPATH=<build>/python /usr/bin/python3 random_agent.py --episodes 3 --height 20 --width 20
 
-Each episode ends as SPEC.md says (a wall or STOP terminates, max_steps truncates); its
+Each episode ends as the world's rules say (docs/world.md: a wall or STOP terminates,
+max_steps truncates); its
 summary line is the paper's measure of a good cleaner (dirt cleaned, efficiency, wasted
 moves...), so this is also a baseline to beat.
 """
@@ -50,7 +51,7 @@ def parse_args(argv: Optional[List[str]] = None) -> argparse.Namespace:
 
 
 def summary(episode: int, info: Dict[str, Any], terminated: bool) -> str:
-    """One line per episode with SPEC.md's metrics."""
+    """One line per episode with its metrics (docs/world.md, Infos and metrics)."""
     end = "terminated" if terminated else "truncated"
     return (f"episode {episode}: {end} steps={info['steps']} return={info['return']:.2f} "
             f"cleaned={info['cleaned']}/{info['initial_dirt']} "

@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
       "// edit, change svc.proto.\n"
       "#pragma once\n\n#include <cstdint>\n\n"
       "// SVC_V1_METRICS(X): X(field, spec_name, type) for each metric of svc.v1.Infos, in\n"
-      "// svc.proto's order; spec_name is SPEC.md's name (the option spec_name, or the field's).\n"
+      "// svc.proto's order; spec_name is the metric's name (docs/world.md, Infos and metrics):\n"
+      "// the option spec_name, or the field's.\n"
       "#define SVC_V1_METRICS(X)";
   const auto* infos = svc::v1::Infos::descriptor();
   for (int i = 0; i < infos->field_count(); ++i) {

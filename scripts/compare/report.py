@@ -1,6 +1,6 @@
 """The comparison's tables: every episode of every agent and training run in one CSV, the
-summary in Markdown (mean and 95 % interval of each of SPEC.md's episode metrics, per agent),
-and the statistics over training runs (IQM, stratified bootstrap intervals, probability of
+summary in Markdown (mean and 95 % interval of each of the episode metrics of docs/world.md, per
+agent), and the statistics over training runs (IQM, stratified bootstrap intervals, probability of
 improvement) of the headline metrics."""
 
 import csv
@@ -9,8 +9,9 @@ import math
 from . import aggregates
 from .stats import mean_ci95
 
-# SPEC.md's episode metrics are whatever columns `svc-agent eval --csv` writes after `agent`
-# and `seed`: svc-agent takes them from svc.proto, so a new metric needs no change here.
+# The episode metrics (docs/world.md, Infos and metrics) are whatever columns `svc-agent eval --csv`
+# writes after `agent` and `seed`: svc-agent takes them from svc.proto, so a new metric needs no
+# change here.
 ID_COLUMNS = ("agent", "seed")
 # compare.csv's columns before the metrics: which agent, which of its training runs (the
 # training seed; empty for an agent that does not train), which episode on which map.
@@ -93,7 +94,7 @@ def write_compare_csv(rows, path):
 
 
 def ended_by_stop(row, max_steps, collision):
-    """1.0 if the episode of this row ended by the agent's own STOP, else 0.0. SPEC ends an
+    """1.0 if the episode of this row ended by the agent's own STOP, else 0.0. The world ends an
     episode early only at a wall (collision terminate) or at STOP, and truncates it at
     max_steps; so it stopped if it ended before max_steps without a terminating wall. With
     bumps a wall never ends an episode: any early end is a STOP. (A STOP on the very step that
@@ -105,7 +106,7 @@ def ended_by_stop(row, max_steps, collision):
 
 
 def with_stop_share(rows, max_steps, collision):
-    """The rows, each with the STOP_METRIC column (0 or 1) beside SPEC's metrics."""
+    """The rows, each with the STOP_METRIC column (0 or 1) beside the world's metrics."""
     missing = [c for c in STOP_INPUTS if rows and c not in rows[0]]
     if missing:
         raise ReportError(f"the evaluations have no column {', '.join(missing)}: the share "

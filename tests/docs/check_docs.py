@@ -6,6 +6,8 @@
   and every #anchor a heading of the page it points to (GitHub's heading ids).
 - None of them sends the reader outside the repository for the world's rules: the
   repository stands on its own (docs/world.md holds them).
+- Nor does any other file outside tests/ (code comments, svc.proto, scripts, the clients'
+  READMEs): they cite docs/world.md, never SPEC.md, the paper's file or ../shared.
 
 Usage: check_docs.py [REPOSITORY_ROOT]
 """
@@ -22,7 +24,14 @@ LINK = re.compile(r"!?\[(?:[^\]\[]|\[[^\]]*\])*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)
 FENCE = re.compile(r"^\s*(```|~~~)")
 # What a page of this repository must never point to for the rules: the shared folder
 # beside the checkout, the rules page that lives there, or the paper's file.
-OUTSIDE = re.compile(r"\.\./shared/|SPEC\.md|SVC-A2C\.txt")
+OUTSIDE = re.compile(r"\.\./shared/|/work/shared|SPEC\.md|\bSPEC\b|SVC-A2C\.txt")
+# Paths beside the checkout that are not rules and may be named: the vendored Python packages
+# the tests put on PYTHONPATH when present, and the image builder scripts/container-check.sh
+# runs (SVC_OCI_TOOL overrides it).
+ALLOWED_OUTSIDE = ("../shared/vendor", "../shared/tools/")
+# Folders the repository-wide scan skips: tests may cite ../shared (the brief lets them use
+# its vendor folder), and a build tree (any folder holding CMakeCache.txt) is not source.
+SKIPPED_TOP = {"tests", ".git"}
 
 
 def pages():
@@ -30,6 +39,36 @@ def pages():
     docs = os.path.join(ROOT, "docs")
     out += sorted(os.path.join(docs, f) for f in os.listdir(docs) if f.endswith(".md"))
     return out
+
+
+def repository_files():
+    """Every text file of the source tree outside tests/ and build trees."""
+    for top, dirs, files in os.walk(ROOT):
+        rel = os.path.relpath(top, ROOT)
+        if rel == ".":
+            dirs[:] = [d for d in dirs if d not in SKIPPED_TOP]
+        dirs[:] = sorted(d for d in dirs if not d.startswith(".") and d != "__pycache__"
+                         and not os.path.exists(os.path.join(top, d, "CMakeCache.txt")))
+        for f in sorted(files):
+            path = os.path.join(top, f)
+            try:
+                with open(path, encoding="utf-8") as fh:
+                    text = fh.read()
+            except (UnicodeDecodeError, OSError):
+                continue  # images and other binaries
+            if "\0" not in text:
+                yield path, text
+
+
+def outside_citations(lines, where):
+    problems = []
+    for number, line in lines:
+        cleaned = line
+        for allowed in ALLOWED_OUTSIDE:
+            cleaned = cleaned.replace(allowed, "")
+        if OUTSIDE.search(cleaned):
+            problems.append(f"{where}:{number}: {line.strip()}")
+    return problems
 
 
 def prose_lines(text):
@@ -111,11 +150,27 @@ class Docs(unittest.TestCase):
         problems = []
         for page in pages():
             with open(page, encoding="utf-8") as f:
-                for number, line in enumerate(f, 1):
-                    if OUTSIDE.search(line) and "../shared/vendor" not in line:
-                        problems.append(f"{os.path.relpath(page, ROOT)}:{number}: "
-                                        f"{line.strip()}")
+                problems += outside_citations(enumerate(f, 1), os.path.relpath(page, ROOT))
         self.assertEqual(problems, [], "\n" + "\n".join(problems))
+
+    def test_no_file_outside_tests_points_outside_the_repository_for_the_rules(self):
+        problems = []
+        scanned = 0
+        for path, text in repository_files():
+            scanned += 1
+            problems += outside_citations(enumerate(text.splitlines(), 1),
+                                          os.path.relpath(path, ROOT))
+        # The scan must have seen the source, or it proves nothing.
+        self.assertGreater(scanned, 100, f"only {scanned} files under {ROOT}")
+        self.assertEqual(problems, [], "\n" + "\n".join(problems))
+
+    def test_the_scan_catches_a_citation(self):
+        found = outside_citations([(1, "// see ../shared/SPEC.md, Rewards"),
+                                   (2, "// SPEC's defaults"),
+                                   (3, "# the paper, ../shared/paper/SVC-A2C.txt"),
+                                   (4, "PYTHONPATH=../shared/vendor/gymnasium-1.3.0"),
+                                   (5, "AF_UNSPEC; GENERATOR_UNSPECIFIED; docs/world.md")], "x")
+        self.assertEqual([p.split(":")[1] for p in found], ["1", "2", "3"])
 
 
 if __name__ == "__main__":

@@ -181,7 +181,7 @@ void to_sparse_features(const Observations& observations, const FeatureSpec& spe
 
 std::uint8_t blocked_moves(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
   const int c = spec.side / 2;
-  // In SPEC's action order: UP (row - 1), LEFT (col - 1), RIGHT (col + 1), DOWN (row + 1).
+  // In the action order of docs/world.md, Actions: UP (row - 1), LEFT (col - 1), RIGHT (col + 1), DOWN (row + 1).
   constexpr int kRow[4] = {-1, 0, 0, 1}, kCol[4] = {0, -1, 1, 0};
   const std::uint8_t* plane = spec.encoding == Encoding::kMemory
                                   ? observation.data() + v1::MEMORY_KIND_WALL * spec.frame_cells

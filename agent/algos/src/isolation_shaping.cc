@@ -7,7 +7,7 @@
 namespace svc::agent {
 namespace {
 
-// In SPEC's action order: UP (row - 1), LEFT (col - 1), RIGHT (col + 1), DOWN (row + 1).
+// In the action order of docs/world.md, Actions: UP (row - 1), LEFT (col - 1), RIGHT (col + 1), DOWN (row + 1).
 constexpr int kRow[4] = {-1, 0, 0, 1}, kCol[4] = {0, -1, 1, 0};
 
 constexpr std::uint8_t dirt_gray() {

@@ -13,7 +13,8 @@ constexpr int kNumMoves = 4;
 constexpr std::array<int, kNumMoves> kMoveDRow = {-1, 0, 0, 1};  // UP LEFT RIGHT DOWN
 constexpr std::array<int, kNumMoves> kMoveDCol = {0, -1, 1, 0};
 
-// SPEC.md's grey levels (BT.601 luma of the paper's colours) and cell numbers.
+// The grey levels (BT.601 luma of the paper's colours) and cell numbers of docs/world.md,
+// Grid and cells.
 constexpr std::uint8_t kGrayWall = 0, kGrayHeavyDirt = 29, kGrayDirt = 150, kGrayClean = 255,
                        kGrayVisited = 226, kGrayRobot = 76;
 constexpr std::uint8_t kCellWall = 0, kCellHeavyDirt = 1, kCellDirt = 2, kCellClean = 3,

@@ -41,7 +41,7 @@ __version__ = "0.1.0"
 
 _register()
 
-#: Action numbers, SPEC.md's order.
+#: Action numbers, in the order of docs/world.md, Actions.
 UP, LEFT, RIGHT, DOWN, STOP = range(5)
 
 __all__ = [

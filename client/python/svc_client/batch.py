@@ -4,7 +4,7 @@ The wire format is structure-of-arrays so that decoding costs the same for 1 or 
 copies: the observations are one byte string, viewed here with ``numpy.frombuffer`` (no
 copy, hence read-only arrays), and each metric is one packed repeated field, turned into
 one array. The metrics and their names come from svc.proto's descriptors (``vocabulary``):
-the proto's ``episode_return`` is SPEC.md's ``"return"``.
+the proto's ``episode_return`` is the metric ``"return"`` (docs/world.md, Infos and metrics).
 """
 
 from __future__ import annotations

@@ -1,10 +1,10 @@
 """Keyword arguments -> ``svc.v1.EnvConfig``: the environment's configuration by field name.
 
-Users write ``SvcEnv(height=12, generator="rooms", collision="bump")``, the names of
-``EnvConfig`` in svc.proto (and of SPEC.md). This module maps them onto the message, so a
-typo is a ``TypeError`` naming the field here, not a silently ignored keyword, and a value
-that cannot even be encoded is an ``InvalidArgumentError`` naming ``config.<field>``, the
-same error (and field) the server gives for values out of range.
+Users write ``SvcEnv(height=12, generator="rooms", collision="bump")``, the names of ``EnvConfig``
+in svc.proto (and of docs/world.md, Configuration). This module maps them onto the message, so a
+typo is a ``TypeError`` naming the field here, not a silently ignored keyword, and a value that
+cannot even be encoded is an ``InvalidArgumentError`` naming ``config.<field>``, the same error (and
+field) the server gives for values out of range.
 """
 
 from __future__ import annotations

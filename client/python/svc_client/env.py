@@ -34,12 +34,12 @@ __all__ = ["SvcEnv"]
 class SvcEnv(_EnvBase):  # type: ignore[misc, valid-type]
     """A smart-vacuum-cleaner environment served by ``svc-server`` at ``address``.
 
-    ``**config`` are EnvConfig's fields (``height=12, width=12, max_steps=200,
-    generator="rooms", collision="bump", observation="cells"``, ``map_data=bytes`` or
-    ``map_file=path``); unset ones take SPEC.md's defaults. ``seed`` seeds the first
-    episode (``None``: a random seed); ``reset(seed=s)`` re-seeds later. ``timeout`` (s)
-    bounds every call: a dead server raises ``SvcTimeout``, never hangs. ``curve``:
-    CurveZMQ keys (``CurveKeys.from_files(...)``) for a server that requires them.
+    ``**config`` are EnvConfig's fields (``height=12, width=12, max_steps=200, generator="rooms",
+    collision="bump", observation="cells"``, ``map_data=bytes`` or ``map_file=path``); unset ones
+    take their defaults (docs/world.md, Configuration). ``seed`` seeds the first episode (``None``:
+    a random seed); ``reset(seed=s)`` re-seeds later. ``timeout`` (s) bounds every call: a dead
+    server raises ``SvcTimeout``, never hangs. ``curve``: CurveZMQ keys
+    (``CurveKeys.from_files(...)``) for a server that requires them.
 
     Stepping an episode that has ended is an error (FailedPreconditionError): call reset().
     Observations are read-only views of the server's reply; copy them to write.

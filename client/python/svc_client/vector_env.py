@@ -3,7 +3,7 @@
 One request steps all N copies and one reply carries all N results (structure-of-arrays on
 the wire), which is what makes a remote environment fast enough to train on: the network
 round trip is paid once per N steps, not N times. The autoreset modes are Gymnasium 1.x's
-and are carried out by the server (SPEC.md, Vector environments); this class only shapes
+and are carried out by the server (docs/world.md, Vector environments); this class only shapes
 the reply as Gymnasium's ``SyncVectorEnv`` would (infos as a dict of arrays with ``_key``
 masks, ``final_obs``/``final_info`` in same-step mode).
 """

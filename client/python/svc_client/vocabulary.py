@@ -23,8 +23,8 @@ _DTYPES = {FieldDescriptor.CPPTYPE_UINT32: np.uint32, FieldDescriptor.CPPTYPE_DO
 
 @dataclass(frozen=True)
 class Metric:
-    """One of SPEC.md's metrics: its ``name`` in SPEC.md and in ``info``, the ``field`` of
-    ``svc.v1.Infos`` it travels in, and its numpy ``dtype``."""
+    """One of the metrics (docs/world.md, Infos and metrics): its ``name`` there and in
+    ``info``, the ``field`` of ``svc.v1.Infos`` it travels in, and its numpy ``dtype``."""
 
     name: str
     field: str
@@ -55,7 +55,7 @@ def _cell_kind(value: Any) -> CellKind:
                     ((rgb >> 16) & 0xFF, (rgb >> 8) & 0xFF, rgb & 0xFF), options.Extensions[pb.gray])
 
 
-#: SPEC.md's metrics, in svc.proto's order.
+#: The metrics (docs/world.md, Infos and metrics), in svc.proto's order.
 METRICS: Tuple[Metric, ...] = tuple(_metric(f) for f in pb.Infos.DESCRIPTOR.fields)
 #: Their names: the keys of every ``info``.
 INFO_KEYS: Tuple[str, ...] = tuple(m.name for m in METRICS)

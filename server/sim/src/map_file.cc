@@ -1,4 +1,4 @@
-// Maps a person drew: a PNG (one pixel a cell, nearest colour of SPEC.md's table, a red
+// Maps a person drew: a PNG (one pixel a cell, nearest colour of docs/world.md's table, a red
 // pixel the start) or a text map (`#` wall, `.` clean, `d` dirt, `B` heavy dirt, `R` start).
 // Every way a file can be wrong is a MapError that says where.
 #include <cstdint>

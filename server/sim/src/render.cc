@@ -5,7 +5,7 @@
 namespace svc::sim {
 namespace {
 
-// Unknown cells in the memory panel: a grey none of SPEC's colours is near.
+// Unknown cells in the memory panel: a grey none of the world's colours (docs/world.md) is near.
 constexpr Rgb kUnknownRgb = {128, 128, 128};
 
 // A picture one pixel a cell, before scaling.

@@ -62,19 +62,18 @@ struct ClientOptions {
   bool tune_allocator = true;
 };
 
-// The SPEC.md metrics of one copy's episode so far.
-// One copy's metrics: a member per field of svc.proto's Infos, of its type and name
-// (`episode_return` is SPEC.md's "return"). metric_names() and metric() reach them by SPEC's
-// names, for code that lists them all.
+// The metrics of one copy's episode so far (docs/world.md, Infos and metrics): a member per
+// field of svc.proto's Infos, of its type and name (`episode_return` is the metric "return").
+// metric_names() and metric() reach them by the metrics' names, for code that lists them all.
 struct Info {
 #define SVC_CLIENT_INFO_MEMBER(field, spec_name, type) type field = 0;
   SVC_V1_METRICS(SVC_CLIENT_INFO_MEMBER)
 #undef SVC_CLIENT_INFO_MEMBER
 };
 
-// SPEC.md's metric names, in svc.proto's order.
+// The metrics' names (docs/world.md, Infos and metrics), in svc.proto's order.
 const std::vector<std::string>& metric_names();
-// The metric of SPEC.md's name `name`; std::invalid_argument for an unknown one.
+// The metric named `name`; std::invalid_argument for an unknown one.
 double metric(const Info& info, std::string_view name);
 
 // One reset's or step's result for every copy of a handle.

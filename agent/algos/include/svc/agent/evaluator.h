@@ -15,14 +15,14 @@ namespace svc::agent {
 
 struct EpisodeResult {
   std::uint64_t seed = 0;
-  Info info;  // SPEC.md's metrics at the episode's end
+  Info info;  // the metrics at the episode's end (docs/world.md, Infos and metrics)
 };
 
 std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int episodes,
                                     std::uint64_t seed);
 
-// SPEC.md's episode metrics by name: svc::metric_names() and svc::metric() (the client's,
-// derived from svc.proto).
+// The episode metrics by name (docs/world.md, Infos and metrics): svc::metric_names() and
+// svc::metric() (the client's, derived from svc.proto).
 using svc::metric;
 using svc::metric_names;
 

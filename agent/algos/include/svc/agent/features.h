@@ -2,11 +2,11 @@
 //
 // kGray: every byte scaled to [0, 1] (the paper's input: the stacked grey frames flattened).
 // kCellOneHot: each cell of the newest `frames` frames as five 0/1 inputs - wall, heavy dirt,
-//   dirt, clean, visited - read back from SPEC.md's grey levels (the robot's own cell, always
-//   the centre, is all zeros). On grey levels a network must carve "dirt" (150) out of the
-//   middle of the range between robot (76) and visited (226) before it can even see a goal;
-//   one input per kind makes "dirt to the left" a single weight, and the policy-gradient
-//   agents learn in minutes what takes them hours on grey.
+//   dirt, clean, visited - read back from the grey levels (docs/world.md, Grid and cells; the
+//   robot's own cell, always the centre, is all zeros). On grey levels a network must carve "dirt"
+//   (150) out of the middle of the range between robot (76) and visited (226) before it can even
+//   see a goal; one input per kind makes "dirt to the left" a single weight, and the
+//   policy-gradient agents learn in minutes what takes them hours on grey.
 // kMemory: the memory observation (svc.proto, OBSERVATION_MODE_MEMORY) in two parts. The fine
 //   part: level 0 (the window) as six 0/1 inputs per cell, the bumper (below) and the two
 //   summaries - reachable known dirt d and frontier f - as [d = 0], [f = 0], ln(1+d)/ln 256

@@ -16,7 +16,8 @@
 
 namespace svc::agent {
 
-// How an observation encodes a cell (SPEC.md's `gray` and `cells` observation modes).
+// How an observation encodes a cell (the `gray` and `cells` observation modes of
+// docs/world.md, The sensor window).
 enum class ObservationEncoding { kGray, kCells };
 
 struct GreedyPlannerOptions {
@@ -45,7 +46,7 @@ struct RelativeCell {
 
 class GreedyPlanner {
  public:
-  // Action numbers of SPEC.md (Discrete(5), the original's order).
+  // Action numbers of docs/world.md, Actions (Discrete(5), the original's order).
   static constexpr int kUp = 0, kLeft = 1, kRight = 2, kDown = 3, kStop = 4;
 
   // Throws std::invalid_argument for a view radius below 1.

@@ -1,14 +1,14 @@
-// Episode recording (SPEC.md, Render: "An episode can be recorded to a video or an animated
-// image for people to watch"; issue 5, `svc-agent eval ... --record FILE`).
+// Episode recording (docs/world.md, Render: "An episode can be filmed for people to watch";
+// issue 5, `svc-agent eval ... --record FILE`).
 //
 // The caller feeds the renders of an episode, raw RGB as svc-server's RENDER_FORMAT_RGB sends
 // them, and the recorder writes them as it goes (memory stays one frame, whatever the length).
 // The file's extension picks the format:
 //   .gif   an animated GIF through giflib (OpenCV 4.6 writes no GIF): looping, a fixed
-//          palette (SPEC.md's six render colours and a grey; every pixel becomes the nearest
-//          of them, so the renders come out exact), only the rectangle of each frame that
-//          changed is stored, its unchanged pixels transparent. fps above 50 plays at 50: a
-//          GIF delay is in 1/100 s and viewers treat delays below 2 as 10.
+//          palette (the six render colours of docs/world.md and a grey; every pixel becomes the
+//          nearest of them, so the renders come out exact), only the rectangle of each frame that
+//          changed is stored, its unchanged pixels transparent. fps above 50 plays at 50: a GIF
+//          delay is in 1/100 s and viewers treat delays below 2 as 10.
 //   .avi   Motion JPEG through OpenCV's built-in writer: needs no FFmpeg, plays everywhere;
 //          lossy, so colours are close, not exact.
 //   other  (.mp4, .mkv, ...) OpenCV's VideoWriter with the usual codec of that container, if

@@ -1,5 +1,5 @@
-// The kinds of cell in the world, with the colours and grey levels of SPEC.md's table, as
-// svc.proto's `Cell` enum defines them: svc/v1/vocabulary.h is generated from its
+// The kinds of cell in the world, with the colours and grey levels of docs/world.md, Grid and
+// cells, as svc.proto's `Cell` enum defines them: svc/v1/vocabulary.h is generated from its
 // descriptors, so the numbers, names, colours and grey levels are written in svc.proto alone.
 #pragma once
 

@@ -1,5 +1,5 @@
 // The paper's measure of a good cleaner: what every step's info and every episode's summary
-// carries (SPEC.md, Info).
+// carries (docs/world.md, Infos and metrics).
 #pragma once
 
 #include <cstdint>
@@ -16,7 +16,7 @@ struct EpisodeStats {
   std::uint32_t collisions = 0;     // moves into a wall
   std::uint32_t visited_cells = 0;  // distinct non-wall cells the robot has been on
   std::uint32_t free_cells = 0;     // non-wall cells of the map
-  double episode_return = 0.0;      // sum of rewards ("return" in SPEC.md)
+  double episode_return = 0.0;      // sum of rewards (the metric "return")
 
   // cleaned / initial_dirt; 0 for a map without dirt.
   double dirt_cleaned() const { return initial_dirt ? double(cleaned) / initial_dirt : 0.0; }

@@ -1,6 +1,6 @@
 // N copies of one environment stepped by one call, with their N observations in one
 // contiguous buffer: the shape the server sends. Copy i of a VectorEnv made with seed s uses
-// seed s + i. The autoreset modes are Gymnasium 1.x's (SPEC.md, Vector environments).
+// seed s + i. The autoreset modes are Gymnasium 1.x's (docs/world.md, Vector environments).
 #pragma once
 
 #include <cstdint>
