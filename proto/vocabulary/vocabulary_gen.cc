@@ -1,12 +1,14 @@
 // Writes svc/v1/vocabulary.h: the environment's names from svc.proto's descriptors, as
 // X-macros that need no protobuf, so the simulator (a pure library), the server, the client
-// and the agents share one list of metrics, cell kinds, memory-observation planes and
-// configuration fields, and a new metric, colour or setting is a change to svc.proto alone
+// and the agents share one list of metrics, cell kinds, actions and their moves, the
+// memory observation's layout and the configuration fields, and a new metric, colour or
+// setting is a change to svc.proto alone
 // (plus, for a metric or setting, the simulator's use of it).
 //   vocabulary_gen OUTPUT
 #include <cctype>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -126,6 +128,54 @@ int main(int argc, char** argv) {
            value.name().substr(12) + "\", " + std::to_string(value.number()) + ")";
   }
 
+  out +=
+      "\n\n// SVC_V1_ACTIONS(X): X(constant, name, number, row_offset, col_offset) for each value "
+      "of\n"
+      "// svc.v1.Action, in number order: the moves first (SVC_V1_MOVES of them), then STOP.\n"
+      "#define SVC_V1_ACTIONS(X)";
+  const auto* actions = svc::v1::Action_descriptor();
+  int moves = 0;
+  for (int i = 0; i < actions->value_count(); ++i) {
+    const auto& value = *actions->value(i);
+    const int row = value.options().GetExtension(svc::v1::row_offset);
+    const int col = value.options().GetExtension(svc::v1::col_offset);
+    const bool moving = row != 0 || col != 0;
+    // A move goes to a 4-neighbour; the moves come before every action that does not move.
+    if (value.number() != i || (moving && (std::abs(row) + std::abs(col) != 1 || moves != i))) {
+      std::cerr << "vocabulary_gen: Action." << value.name() << " must be number " << i
+                << "; a move goes to a 4-neighbour and comes before every action that does "
+                   "not move\n";
+      return 1;
+    }
+    moves += moving;
+    out += " \\\n  X(" + constant_name(value.name(), "ACTION_") + ", \"" + value.name().substr(7) +
+           "\", " + std::to_string(value.number()) + ", " + std::to_string(row) + ", " +
+           std::to_string(col) + ")";
+  }
+  out += "\n#define SVC_V1_MOVES " + std::to_string(moves);
+
+  // The memory observation's planes, svc.proto's OBSERVATION_MODE_MEMORY.
+  const auto& memory =
+      *svc::v1::ObservationMode_descriptor()->FindValueByNumber(svc::v1::OBSERVATION_MODE_MEMORY);
+  const auto summaries = memory.options().GetExtension(svc::v1::summary_planes);
+  const auto targets = memory.options().GetExtension(svc::v1::compass_targets);
+  if (summaries == 0 || targets == 0) {
+    std::cerr << "vocabulary_gen: OBSERVATION_MODE_MEMORY needs the options summary_planes "
+                 "and compass_targets\n";
+    return 1;
+  }
+  out +=
+      "\n\n// The memory observation's planes (svc.proto, OBSERVATION_MODE_MEMORY): each level's,\n"
+      "// one per MemoryKind; after the levels the summaries (reachable known dirt, frontier);\n"
+      "// then with memory_compass, for each compass target (dirt, frontier) a plane per move\n"
+      "// and one for the distance.\n"
+      "#define SVC_V1_MEMORY_LEVEL_PLANES " +
+      std::to_string(kinds->value_count()) + "\n#define SVC_V1_MEMORY_SUMMARY_PLANES " +
+      std::to_string(summaries) + "\n#define SVC_V1_MEMORY_COMPASS_TARGETS " +
+      std::to_string(targets) + "\n#define SVC_V1_MEMORY_COMPASS_TARGET_PLANES " +
+      std::to_string(moves + 1) + "\n#define SVC_V1_MEMORY_COMPASS_PLANES " +
+      std::to_string(targets * (moves + 1));
+
   // The configuration: every field of EnvConfig by kind, with its default and range.
   std::string integers, reals, enums, bytes, values;
   const auto* config = svc::v1::EnvConfig::descriptor();
@@ -162,9 +212,10 @@ int main(int argc, char** argv) {
         enums += " \\\n  X(" + field.name() + ", " + e.name() + ", " +
                  constant_name(e.FindValueByNumber(int(d))->name(), value_prefix(e)) + ")";
         // The enum's values but the zero (UNSPECIFIED: the default).
-        values += "\n\n// SVC_V1_VALUES_" + e.name() + "(X): X(constant, name, number) for each value of\n" +
-                  "// svc.v1." + e.name() + " but " + e.value(0)->name() + ", in number order.\n" +
-                  "#define SVC_V1_VALUES_" + e.name() + "(X)";
+        values += "\n\n// SVC_V1_VALUES_" + e.name() +
+                  "(X): X(constant, name, number) for each value of\n" + "// svc.v1." + e.name() +
+                  " but " + e.value(0)->name() + ", in number order.\n" + "#define SVC_V1_VALUES_" +
+                  e.name() + "(X)";
         for (int k = 1; k < e.value_count(); ++k) {
           const std::string prefix = value_prefix(e);
           std::string name = e.value(k)->name().substr(prefix.size());
@@ -184,7 +235,8 @@ int main(int argc, char** argv) {
   }
   out +=
       "\n\n// The fields of svc.v1.EnvConfig, in svc.proto's order, by kind. Integers (uint32 on "
-      "the\n// wire): X(field, default, min, max); reals: X(field, default); enums: X(field, Enum,\n"
+      "the\n// wire): X(field, default, min, max); reals: X(field, default); enums: X(field, "
+      "Enum,\n"
       "// default constant), the values in SVC_V1_VALUES_<Enum>; bytes: X(field).\n"
       "#define SVC_V1_CONFIG_INTEGERS(X)" +
       integers + "\n#define SVC_V1_CONFIG_REALS(X)" + reals + "\n#define SVC_V1_CONFIG_ENUMS(X)" +

@@ -24,16 +24,38 @@ constexpr std::array<std::int8_t, 256> make_channels() {
 constexpr auto kChannel = make_channels();
 constexpr int kWallChannel = v1::CELL_WALL;
 
-// The memory observation's planes (svc.proto, MemoryKind order).
-constexpr int kMemoryKinds = 6;
+// The memory observation's planes (svc.proto, OBSERVATION_MODE_MEMORY; svc/v1/vocabulary.h):
+// a level's, one per MemoryKind; after the levels the summaries, reachable known dirt then
+// frontier; then the compass's, for each target a plane per move and one for its distance.
+constexpr int kLevelPlanes = SVC_V1_MEMORY_LEVEL_PLANES;
+constexpr int kMoves = SVC_V1_MOVES;
+constexpr int kCompassTargets = SVC_V1_MEMORY_COMPASS_TARGETS;
+constexpr int kCompassTargetPlanes = SVC_V1_MEMORY_COMPASS_TARGET_PLANES;
 constexpr int kCoarseKinds[] = {v1::MEMORY_KIND_UNKNOWN, v1::MEMORY_KIND_WALL,
                                 v1::MEMORY_KIND_DIRT};
-constexpr int kSummaries = 4;
+static_assert(SVC_V1_MEMORY_SUMMARY_PLANES == 2, "append_memory reads two summaries");
+int summary_plane(const FeatureSpec& s) {
+  return kLevelPlanes * s.levels;
+}
+int compass_plane(const FeatureSpec& s) {
+  return summary_plane(s) + SVC_V1_MEMORY_SUMMARY_PLANES;
+}
 
-constexpr int kCompassInputs = 10;
+// The inputs: the summaries as four, the compass as each target's move bits, then each
+// target's distance.
+constexpr int kSummaries = 4;
+constexpr int kCompassInputs = kCompassTargets * (kMoves + 1);
+
+// Each move's row and column offset (svc.proto's Action), indexed by action.
+#define SVC_ACTION_ROW(constant, name, number, row, col) row,
+constexpr int kMoveRow[] = {SVC_V1_ACTIONS(SVC_ACTION_ROW)};
+#undef SVC_ACTION_ROW
+#define SVC_ACTION_COL(constant, name, number, row, col) col,
+constexpr int kMoveCol[] = {SVC_V1_ACTIONS(SVC_ACTION_COL)};
+#undef SVC_ACTION_COL
 
 int memory_fine_inputs(const FeatureSpec& s) {
-  return kMemoryKinds * s.frame_cells + (s.bumper ? 4 : 0) + kSummaries +
+  return kLevelPlanes * s.frame_cells + (s.bumper ? kMoves : 0) + kSummaries +
          (s.compass ? kCompassInputs : 0);
 }
 
@@ -41,18 +63,18 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
                    int bumped) {
   const int plane = s.frame_cells;
   // Level 0: one-hot (bytes 0 or 255).
-  for (int kind = 0; kind < kMemoryKinds; ++kind) {
+  for (int kind = 0; kind < kLevelPlanes; ++kind) {
     const std::uint8_t* p = obs.data() + kind * plane;
     for (int cell = 0; cell < plane; ++cell)
       if (p[cell]) out.add(kind * plane + cell);
   }
-  int next = kMemoryKinds * plane;
+  int next = kLevelPlanes * plane;
   if (s.bumper) {
     if (bumped >= 0) out.add(next + bumped);
-    next += 4;
+    next += kMoves;
   }
-  const int dirt = obs[static_cast<std::size_t>(kMemoryKinds * s.levels * plane)];
-  const int frontier = obs[static_cast<std::size_t>((kMemoryKinds * s.levels + 1) * plane)];
+  const int dirt = obs[static_cast<std::size_t>(summary_plane(s) * plane)];
+  const int frontier = obs[static_cast<std::size_t>((summary_plane(s) + 1) * plane)];
   const double scale = 1.0 / std::log(256.0);
   if (dirt == 0) out.add(next);
   if (frontier == 0) out.add(next + 1);
@@ -60,16 +82,17 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
   if (frontier) out.add(next + 3, static_cast<nn::Scalar>(std::log1p(frontier) * scale));
   next += kSummaries;
   if (s.compass) {
-    // Five constant planes per target: four moves (0 or 255), then the distance.
-    const std::uint8_t* c =
-        obs.data() + static_cast<std::size_t>(kMemoryKinds * s.levels + 2) * plane;
-    for (int target = 0; target < 2; ++target) {
-      for (int move = 0; move < 4; ++move)
-        if (c[static_cast<std::size_t>(5 * target + move) * plane])
-          out.add(next + 4 * target + move);
-      const int distance = c[static_cast<std::size_t>(5 * target + 4) * plane];
+    // Constant planes per target: the moves (0 or 255), then the distance.
+    const std::uint8_t* c = obs.data() + static_cast<std::size_t>(compass_plane(s)) * plane;
+    for (int target = 0; target < kCompassTargets; ++target) {
+      for (int move = 0; move < kMoves; ++move)
+        if (c[static_cast<std::size_t>(kCompassTargetPlanes * target + move) * plane])
+          out.add(next + kMoves * target + move);
+      const int distance =
+          c[static_cast<std::size_t>(kCompassTargetPlanes * target + kMoves) * plane];
       if (distance)
-        out.add(next + 8 + target, static_cast<nn::Scalar>(std::log1p(distance) * scale));
+        out.add(next + kMoves * kCompassTargets + target,
+                static_cast<nn::Scalar>(std::log1p(distance) * scale));
     }
     next += kCompassInputs;
   }
@@ -77,7 +100,7 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
   constexpr nn::Scalar kByte = nn::Scalar(1) / nn::Scalar(255);
   for (int level = 1; level < s.levels; ++level) {
     for (int kind : kCoarseKinds) {
-      const std::uint8_t* p = obs.data() + (kMemoryKinds * level + kind) * plane;
+      const std::uint8_t* p = obs.data() + (kLevelPlanes * level + kind) * plane;
       for (int cell = 0; cell < plane; ++cell)
         if (p[cell]) out.add(next + cell, static_cast<nn::Scalar>(p[cell]) * kByte);
       next += plane;
@@ -92,7 +115,7 @@ int FeatureSpec::inputs() const {
     case Encoding::kGray:
       return frames * frame_cells;
     case Encoding::kCellOneHot:
-      return frames_used * frame_cells * kKinds + (bumper ? 4 : 0);
+      return frames_used * frame_cells * kKinds + (bumper ? kMoves : 0);
     case Encoding::kMemory:
       return memory_fine_inputs(*this) +
              static_cast<int>(std::size(kCoarseKinds)) * (levels - 1) * frame_cells;
@@ -106,9 +129,9 @@ int FeatureSpec::split() const {
 
 int bumped_move(std::span<const std::uint8_t> observation, std::span<const std::uint8_t> previous,
                 const FeatureSpec& spec, int last_action) {
-  if (last_action < 0 || last_action > 3) return -1;
+  if (last_action < 0 || last_action >= kMoves) return -1;
   if (spec.encoding == Encoding::kMemory) {
-    const auto window = static_cast<std::size_t>(kMemoryKinds * spec.frame_cells);
+    const auto window = static_cast<std::size_t>(kLevelPlanes * spec.frame_cells);
     if (previous.size() < window || observation.size() < window) return -1;
     return std::equal(observation.begin(), observation.begin() + window, previous.begin())
                ? last_action
@@ -181,14 +204,12 @@ void to_sparse_features(const Observations& observations, const FeatureSpec& spe
 
 std::uint8_t blocked_moves(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
   const int c = spec.side / 2;
-  // In the action order of docs/world.md, Actions: UP (row - 1), LEFT (col - 1), RIGHT (col + 1), DOWN (row + 1).
-  constexpr int kRow[4] = {-1, 0, 0, 1}, kCol[4] = {0, -1, 1, 0};
   const std::uint8_t* plane = spec.encoding == Encoding::kMemory
                                   ? observation.data() + v1::MEMORY_KIND_WALL * spec.frame_cells
                                   : observation.data() + (spec.frames - 1) * spec.frame_cells;
   std::uint8_t blocked = 0;
-  for (int a = 0; a < 4; ++a) {
-    const std::uint8_t v = plane[(c + kRow[a]) * spec.side + c + kCol[a]];
+  for (int a = 0; a < kMoves; ++a) {
+    const std::uint8_t v = plane[(c + kMoveRow[a]) * spec.side + c + kMoveCol[a]];
     const bool wall = spec.encoding == Encoding::kMemory ? v != 0 : kChannel[v] == kWallChannel;
     blocked |= static_cast<std::uint8_t>(wall) << a;
   }
@@ -202,12 +223,11 @@ bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spe
 std::uint8_t compass_actions(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
   if (spec.encoding != Encoding::kMemory || !spec.compass) return 0;
   const std::uint8_t* c =
-      observation.data() +
-      static_cast<std::size_t>(kMemoryKinds * spec.levels + 2) * spec.frame_cells;
-  for (int target = 0; target < 2; ++target) {  // dirt, then frontier
+      observation.data() + static_cast<std::size_t>(compass_plane(spec)) * spec.frame_cells;
+  for (int target = 0; target < kCompassTargets; ++target) {  // dirt, then frontier
     std::uint8_t moves = 0;
-    for (int a = 0; a < 4; ++a)
-      if (c[static_cast<std::size_t>(5 * target + a) * spec.frame_cells])
+    for (int a = 0; a < kMoves; ++a)
+      if (c[static_cast<std::size_t>(kCompassTargetPlanes * target + a) * spec.frame_cells])
         moves |= static_cast<std::uint8_t>(1u << a);
     if (moves) return moves;
   }

@@ -7,8 +7,14 @@
 namespace svc::agent {
 namespace {
 
-// In the action order of docs/world.md, Actions: UP (row - 1), LEFT (col - 1), RIGHT (col + 1), DOWN (row + 1).
-constexpr int kRow[4] = {-1, 0, 0, 1}, kCol[4] = {0, -1, 1, 0};
+// Each move's row and column offset (svc.proto's Action), indexed by action.
+#define SVC_ACTION_ROW(constant, name, number, row, col) row,
+constexpr int kRow[] = {SVC_V1_ACTIONS(SVC_ACTION_ROW)};
+#undef SVC_ACTION_ROW
+#define SVC_ACTION_COL(constant, name, number, row, col) col,
+constexpr int kCol[] = {SVC_V1_ACTIONS(SVC_ACTION_COL)};
+#undef SVC_ACTION_COL
+constexpr int kMoves = SVC_V1_MOVES;
 
 constexpr std::uint8_t dirt_gray() {
 #define SVC_DIRT_GRAY(constant, name, number, r, g, b, gray) \
@@ -40,7 +46,7 @@ class DirtWindow {
   }
   // A dirt cell with no dirt 4-neighbour, `cleaned` (row, col) not counting as dirt.
   bool lone(int row, int col, int cleaned_row = -1, int cleaned_col = -1) const {
-    for (int a = 0; a < 4; ++a) {
+    for (int a = 0; a < kMoves; ++a) {
       const int r = row + kRow[a], c = col + kCol[a];
       if ((r != cleaned_row || c != cleaned_col) && dirt(r, c)) return false;
     }
@@ -57,7 +63,7 @@ class DirtWindow {
 
 int lone_dirt_change(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
                      int action) {
-  if (action < 0 || action > 3) return 0;
+  if (action < 0 || action >= kMoves) return 0;
   if (spec.side < 5)
     throw std::invalid_argument("isolation shaping needs a sensor window of radius 2 or more");
   const DirtWindow w(observation, spec);
@@ -65,7 +71,7 @@ int lone_dirt_change(std::span<const std::uint8_t> observation, const FeatureSpe
   const int row = centre + kRow[action], col = centre + kCol[action];
   if (!w.dirt(row, col)) return 0;
   int change = w.lone(row, col) ? -1 : 0;
-  for (int a = 0; a < 4; ++a) {
+  for (int a = 0; a < kMoves; ++a) {
     const int r = row + kRow[a], c = col + kCol[a];
     if (w.dirt(r, c) && !w.lone(r, c) && w.lone(r, c, row, col)) ++change;
   }

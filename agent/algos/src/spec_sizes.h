@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cstddef>
 #include <stdexcept>
+#include <string>
 
 #include "svc/agent/features.h"
 #include "svc/agent/parameters.h"
 #include "svc/nn/mlp.h"
 #include "svc/v1/svc.pb.h"
+#include "svc/v1/vocabulary.h"
 
 namespace svc::agent {
 
@@ -48,11 +50,13 @@ inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int defa
     f.frame_cells = static_cast<int>(shape[1] * shape[2]);
     f.side = static_cast<int>(shape[2]);
     f.compass = spec.config().memory_compass() != 0;
-    const int extra = 2 + (f.compass ? 10 : 0);
-    f.levels = (static_cast<int>(shape[0]) - extra) / 6;
-    if (f.levels < 1 || static_cast<int>(shape[0]) != 6 * f.levels + extra)
-      throw std::invalid_argument(f.compass ? "memory observation: expected 6 x levels + 12 planes"
-                                            : "memory observation: expected 6 x levels + 2 planes");
+    // svc.proto's layout (svc/v1/vocabulary.h): a level's planes, the summaries, the compass.
+    constexpr int kLevelPlanes = SVC_V1_MEMORY_LEVEL_PLANES;
+    const int extra = SVC_V1_MEMORY_SUMMARY_PLANES + (f.compass ? SVC_V1_MEMORY_COMPASS_PLANES : 0);
+    f.levels = (static_cast<int>(shape[0]) - extra) / kLevelPlanes;
+    if (f.levels < 1 || static_cast<int>(shape[0]) != kLevelPlanes * f.levels + extra)
+      throw std::invalid_argument("memory observation: expected " + std::to_string(kLevelPlanes) +
+                                  " x levels + " + std::to_string(extra) + " planes");
     return f;
   }
   f.frames = static_cast<int>(shape[0]);

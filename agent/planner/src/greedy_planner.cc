@@ -9,9 +9,14 @@
 namespace svc::agent {
 namespace {
 
-constexpr int kNumMoves = 4;
-constexpr std::array<int, kNumMoves> kMoveDRow = {-1, 0, 0, 1};  // UP LEFT RIGHT DOWN
-constexpr std::array<int, kNumMoves> kMoveDCol = {0, -1, 1, 0};
+// The moves (the actions but STOP) and each one's row and column offset: svc.proto's Action.
+constexpr int kNumMoves = SVC_V1_MOVES;
+#define SVC_PLANNER_ROW(constant, name, number, row, col) row,
+constexpr int kMoveDRow[] = {SVC_V1_ACTIONS(SVC_PLANNER_ROW)};
+#undef SVC_PLANNER_ROW
+#define SVC_PLANNER_COL(constant, name, number, row, col) col,
+constexpr int kMoveDCol[] = {SVC_V1_ACTIONS(SVC_PLANNER_COL)};
+#undef SVC_PLANNER_COL
 
 // The grey levels (BT.601 luma of the paper's colours) and cell numbers of docs/world.md,
 // Grid and cells.
@@ -222,7 +227,8 @@ void GreedyPlanner::plan() {
   }
   const std::uint32_t stamp = ++search_stamp_;
   const std::ptrdiff_t cols = cols_;
-  const std::array<std::ptrdiff_t, kNumMoves> offset = {-cols, -1, 1, cols};
+  std::array<std::ptrdiff_t, kNumMoves> offset;
+  for (int m = 0; m < kNumMoves; ++m) offset[m] = kMoveDRow[m] * cols + kMoveDCol[m];
 
   const std::size_t start = index(robot_row_, robot_col_);
   queue_.clear();

@@ -35,18 +35,21 @@ from .registration import register as _register
 from .spaces import HAVE_GYMNASIUM
 from .transport import DEFAULT_ADDRESS, Connection
 from .vector_env import SvcVectorEnv
-from .vocabulary import CELL_KINDS, INFO_KEYS, MEMORY_KINDS, METRICS, CellKind, Metric
+from .vocabulary import (ACTIONS, CELL_KINDS, INFO_KEYS, MEMORY_KINDS, METRICS, Action, CellKind,
+                         Metric, memory_planes)
 
 __version__ = "0.1.0"
 
 _register()
 
-#: Action numbers, in the order of docs/world.md, Actions.
-UP, LEFT, RIGHT, DOWN, STOP = range(5)
+#: Action numbers (docs/world.md, Actions), from svc.proto's Action.
+_ACTION_NUMBERS = {a.name: a.number for a in ACTIONS}
+UP, LEFT, RIGHT, DOWN, STOP = (_ACTION_NUMBERS[n] for n in ("UP", "LEFT", "RIGHT", "DOWN", "STOP"))
 
 __all__ = [
     "SvcEnv", "SvcVectorEnv", "Connection", "CurveKeys", "DEFAULT_ADDRESS", "PROTOCOL_VERSION", "INFO_KEYS",
-    "METRICS", "Metric", "CELL_KINDS", "CellKind", "MEMORY_KINDS",
+    "METRICS", "Metric", "CELL_KINDS", "CellKind", "MEMORY_KINDS", "ACTIONS", "Action",
+    "memory_planes",
     "HAVE_GYMNASIUM", "ENV_ID", "config_fields", "SvcError", "SvcTimeout", "InvalidArgumentError",
     "NotFoundError", "PermissionDeniedError", "ResourceExhaustedError",
     "FailedPreconditionError", "UnimplementedError", "InternalError", "UnauthenticatedError",

@@ -1,9 +1,11 @@
-"""The environment's vocabulary, from svc.proto's descriptors: metrics, cell kinds and the
-planes of the memory observation.
+"""The environment's vocabulary, from svc.proto's descriptors: metrics, cell kinds, actions
+and their moves, and the planes of the memory observation.
 
 svc.proto defines them once for every language (the fields of ``Infos``, the values of
-``Cell`` with their options ``rgb`` and ``gray``); this module reads them from the generated
-``svc_pb2``, so a new metric or colour reaches Python without a change here.
+``Cell`` with their options ``rgb`` and ``gray``, the values of ``Action`` with their options
+``row_offset`` and ``col_offset``, the options of ``OBSERVATION_MODE_MEMORY``); this module
+reads them from the generated ``svc_pb2``, so a new metric or colour reaches Python without a
+change here.
 """
 
 from __future__ import annotations
@@ -16,7 +18,8 @@ from google.protobuf.descriptor import FieldDescriptor
 
 from ._proto import pb
 
-__all__ = ["Metric", "METRICS", "INFO_KEYS", "CellKind", "CELL_KINDS", "MEMORY_KINDS"]
+__all__ = ["Metric", "METRICS", "INFO_KEYS", "CellKind", "CELL_KINDS", "MEMORY_KINDS", "Action",
+           "ACTIONS", "memory_planes"]
 
 _DTYPES = {FieldDescriptor.CPPTYPE_UINT32: np.uint32, FieldDescriptor.CPPTYPE_DOUBLE: np.float64}
 
@@ -43,6 +46,17 @@ class CellKind:
     gray: int
 
 
+@dataclass(frozen=True)
+class Action:
+    """An action: its ``name`` (``"UP"``), its ``number`` in ``step()``, and the change of the
+    robot's row (row 0 is the top of the map) and column it makes; (0, 0) for STOP."""
+
+    name: str
+    number: int
+    row_offset: int
+    col_offset: int
+
+
 def _metric(field: Any) -> Metric:
     spec_name = field.GetOptions().Extensions[pb.spec_name]
     return Metric(spec_name or field.name, field.name, _DTYPES[field.cpp_type])
@@ -67,3 +81,21 @@ CELL_KINDS: Tuple[CellKind, ...] = tuple(
 MEMORY_KINDS: Tuple[str, ...] = tuple(
     v.name[len("MEMORY_KIND_"):] for v in sorted(pb.MemoryKind.DESCRIPTOR.values,
                                                  key=lambda v: v.number))
+#: The actions, by number: the moves UP, LEFT, RIGHT, DOWN, then STOP.
+ACTIONS: Tuple[Action, ...] = tuple(sorted(
+    (Action(v.name[len("ACTION_"):], v.number, v.GetOptions().Extensions[pb.row_offset],
+            v.GetOptions().Extensions[pb.col_offset]) for v in pb.Action.DESCRIPTOR.values),
+    key=lambda a: a.number))
+
+_MEMORY = pb.ObservationMode.DESCRIPTOR.values_by_name["OBSERVATION_MODE_MEMORY"].GetOptions()
+_MOVES = sum(1 for a in ACTIONS if a.row_offset or a.col_offset)
+
+
+def memory_planes(levels: int, compass: bool = False) -> int:
+    """The planes of observation="memory" with ``memory_levels=levels``: a plane per memory
+    kind at each level, the summaries (reachable known dirt, frontier), and with
+    ``memory_compass=1`` the compass's, for each target a plane per move and its distance."""
+    planes = len(MEMORY_KINDS) * levels + _MEMORY.Extensions[pb.summary_planes]
+    if compass:
+        planes += _MEMORY.Extensions[pb.compass_targets] * (_MOVES + 1)
+    return planes

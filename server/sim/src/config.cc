@@ -164,7 +164,8 @@ std::vector<int> Config::observation_shape() const {
 }
 
 int Config::memory_planes() const {
-  return 6 * memory_levels + 2 + (memory_compass ? 10 : 0);
+  return SVC_V1_MEMORY_LEVEL_PLANES * memory_levels + SVC_V1_MEMORY_SUMMARY_PLANES +
+         (memory_compass ? SVC_V1_MEMORY_COMPASS_PLANES : 0);
 }
 
 std::size_t Config::observation_size() const {

@@ -6,8 +6,12 @@
 namespace svc::sim {
 namespace {
 
-static_assert(kNumKnownKinds == 6, "Config::observation_shape() counts 6 planes a level");
-static_assert(MemoryObservation::kCompassPlanes == 10, "Config::memory_planes() counts 10");
+// Config::memory_planes() counts the planes from svc.proto's layout (svc/v1/vocabulary.h).
+static_assert(kNumKnownKinds == SVC_V1_MEMORY_LEVEL_PLANES && SVC_V1_MEMORY_SUMMARY_PLANES == 2,
+              "a level is a plane per Known kind, then the two summaries");
+static_assert(MemoryObservation::kCompassPlanes == SVC_V1_MEMORY_COMPASS_PLANES &&
+                  Compass::kNumTargets == SVC_V1_MEMORY_COMPASS_TARGETS,
+              "the compass writes svc.proto's compass planes");
 
 std::uint8_t saturate(std::uint32_t n) {
   return static_cast<std::uint8_t>(std::min<std::uint32_t>(n, 255));

@@ -9,6 +9,7 @@ from typing import Any, List
 
 import numpy as np
 
+import svc_client
 from svc_client._proto import pb
 from svc_client import (Connection, FailedPreconditionError, InvalidArgumentError,
                         ProtocolVersionError, ResetNeeded, SvcEnv, SvcError)
@@ -47,6 +48,7 @@ class SpacesAndShapesTest(unittest.TestCase):
             self.assertTrue(np.all(env.observation_space.high == 255))
             self.assertEqual(int(env.action_space.n), 5)
             self.assertEqual(env.action_names, ("UP", "LEFT", "RIGHT", "DOWN", "STOP"))
+            self.assertEqual(env.action_names, tuple(a.name for a in svc_client.ACTIONS))
             obs, info = env.reset()
             self.assertIsInstance(obs, np.ndarray)
             self.assertEqual((obs.shape, obs.dtype), ((4, 11, 11), np.uint8))

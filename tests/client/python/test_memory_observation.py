@@ -15,7 +15,7 @@ from typing import Any, Dict, List, Tuple
 
 import numpy as np
 
-from svc_client import InvalidArgumentError, SvcEnv, SvcVectorEnv
+from svc_client import InvalidArgumentError, SvcEnv, SvcVectorEnv, memory_planes
 from svc_client._proto import pb
 
 from svc_testing import ModuleServer
@@ -69,6 +69,8 @@ class MemoryObservationTest(unittest.TestCase):
         rng = np.random.default_rng(3)
         with SvcEnv(address(), seed=41, collision="bump", **CONFIG) as env:
             self.assertEqual(env.observation_space.shape, SHAPE)
+            # The client's layout from svc.proto's descriptors is the server's.
+            self.assertEqual(memory_planes(3), SHAPE[0])
             self.assertEqual(env.server_spec.config.observation, pb.OBSERVATION_MODE_MEMORY)
             self.assertEqual(env.server_spec.config.memory_levels, 3)
             obs, _ = env.reset()
@@ -94,6 +96,7 @@ class MemoryObservationTest(unittest.TestCase):
         rng = np.random.default_rng(5)
         with SvcEnv(address(), seed=43, collision="bump", **config) as env:
             self.assertEqual(env.observation_space.shape, shape)
+            self.assertEqual(memory_planes(3, compass=True), shape[0])
             self.assertEqual(env.server_spec.config.memory_compass, 1)
             obs, _ = env.reset()
             got = [obs.copy()]

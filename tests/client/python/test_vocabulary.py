@@ -36,6 +36,20 @@ class VocabularyTest(unittest.TestCase):
             self.assertEqual(kind.gray, round(0.299 * r + 0.587 * g + 0.114 * b), kind.name)
             self.assertEqual(kind.number, pb.Cell.Value("CELL_" + kind.name))
 
+    def test_actions_are_the_four_moves_then_stop_with_their_offsets(self) -> None:
+        # docs/world.md, Actions: row 0 is the top of the map.
+        self.assertEqual([(a.name, a.number, a.row_offset, a.col_offset)
+                          for a in svc_client.ACTIONS],
+                         [("UP", 0, -1, 0), ("LEFT", 1, 0, -1), ("RIGHT", 2, 0, 1),
+                          ("DOWN", 3, 1, 0), ("STOP", 4, 0, 0)])
+        self.assertEqual((svc_client.UP, svc_client.LEFT, svc_client.RIGHT, svc_client.DOWN,
+                          svc_client.STOP), (0, 1, 2, 3, 4))
+
+    def test_memory_planes_are_six_a_level_two_summaries_and_ten_compass_planes(self) -> None:
+        self.assertEqual(svc_client.memory_planes(4), 26)
+        self.assertEqual(svc_client.memory_planes(4, compass=True), 36)
+        self.assertEqual(svc_client.memory_planes(1), 8)
+
     def test_memory_kinds_are_unknown_then_the_stored_cell_kinds(self) -> None:
         self.assertEqual(svc_client.MEMORY_KINDS,
                          ("UNKNOWN", "WALL", "HEAVY_DIRT", "DIRT", "CLEAN", "VISITED"))

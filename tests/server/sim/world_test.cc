@@ -208,3 +208,31 @@ TEST_CASE("reward bounds cover every event", "[world][reward]") {
   CHECK(env.reward_max() == Approx(1.0));
   CHECK(env.reward_min() == Approx(-3.0));  // STOP or a wall with all 3 dirt cells left
 }
+
+TEST_CASE("each action moves the robot as docs/world.md's Actions table says", "[world]") {
+  // svc.proto's Action generates these; the table is the rule they must follow.
+  const char* open_map =
+      "########\n"
+      "#......#\n"
+      "#.R....#\n"
+      "#......#\n"
+      "#......#\n"
+      "#......#\n"
+      "#......#\n"
+      "########\n";
+  const std::pair<int, Position> moves[] = {
+      {kUp, {1, 2}}, {kLeft, {2, 1}}, {kRight, {2, 3}}, {kDown, {3, 2}}};
+  for (const auto& [action, where] : moves) {
+    Env env(text_map_config(open_map));
+    env.reset();
+    REQUIRE(env.world().robot() == Position{2, 2});
+    INFO(kActionNames[static_cast<std::size_t>(action)]);
+    CHECK_FALSE(env.step(action).terminated);
+    CHECK(env.world().robot() == where);
+  }
+  CHECK(kActionNames == std::array<std::string_view, 5>{"UP", "LEFT", "RIGHT", "DOWN", "STOP"});
+  Env env(text_map_config(open_map));
+  env.reset();
+  CHECK(env.step(kStop).terminated);
+  CHECK(env.world().robot() == Position{2, 2});
+}

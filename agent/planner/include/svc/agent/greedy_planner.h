@@ -14,7 +14,11 @@
 #include <span>
 #include <vector>
 
+#include "svc/v1/vocabulary.h"
+
 namespace svc::agent {
+
+#define SVC_AGENT_PLANNER_ACTION(constant, name, number, row, col) constant = number,
 
 // How an observation encodes a cell (the `gray` and `cells` observation modes of
 // docs/world.md, The sensor window).
@@ -46,8 +50,9 @@ struct RelativeCell {
 
 class GreedyPlanner {
  public:
-  // Action numbers of docs/world.md, Actions (Discrete(5), the original's order).
-  static constexpr int kUp = 0, kLeft = 1, kRight = 2, kDown = 3, kStop = 4;
+  // The action numbers kUp, kLeft, kRight, kDown, kStop: svc.proto's Action (docs/world.md,
+  // Actions).
+  enum : int { SVC_V1_ACTIONS(SVC_AGENT_PLANNER_ACTION) };
 
   // Throws std::invalid_argument for a view radius below 1.
   explicit GreedyPlanner(GreedyPlannerOptions options = {});
@@ -114,5 +119,7 @@ class GreedyPlanner {
 
   std::uint64_t plans_ = 0, relocalisations_ = 0, bumps_ = 0;
 };
+
+#undef SVC_AGENT_PLANNER_ACTION
 
 }  // namespace svc::agent
