@@ -11,7 +11,7 @@ matplotlib.use("Agg")  # files only: the script runs on machines without a displ
 import matplotlib.pyplot as plt  # noqa: E402
 
 from . import aggregates  # noqa: E402
-from .report import STOP_METRIC, score_matrix, summary_metrics  # noqa: E402
+from .report import LEARNING_CURVES, STOP_METRIC, score_matrix, summary_metrics  # noqa: E402
 
 # One colour per agent, the same in every panel; learning agents in the paper's order.
 AGENT_COLOURS = {
@@ -78,10 +78,9 @@ def plot_figure7(summary, training_logs, path, title="", stage_ends=None):
         ax.grid(axis="y", alpha=0.3)
 
     logs = {a: [log for log in runs if log] for a, runs in training_logs.items()}
-    panels = [("return", ("mean_return", "episode_return", "return")),
-              ("dirt cleaned (share)", ("dirt_cleaned", "mean_dirt_cleaned"))]
-    for j, (label, keys) in enumerate(panels):
-        ax = fig.add_subplot(grid[bar_rows, 2 * j:2 * j + 2])
+    width = 4 // len(LEARNING_CURVES)
+    for j, (label, keys) in enumerate(LEARNING_CURVES):
+        ax = fig.add_subplot(grid[bar_rows, width * j:width * j + width])
         drawn = 0
         for i, (agent, runs) in enumerate(logs.items()):
             colour = _colour(agent, i + 2)

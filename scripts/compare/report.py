@@ -17,8 +17,20 @@ ID_COLUMNS = ("agent", "seed")
 # training seed; empty for an agent that does not train), which episode on which map.
 COMPARE_ID_COLUMNS = ("agent", "train_seed", "episode", "seed")
 # The paper's measure of a good cleaner: most of the dirt, with the fewest steps. These get
-# the statistics over training runs and the performance profiles.
-HEADLINE_METRICS = ("dirt_cleaned", "efficiency")
+# the statistics over training runs and the performance profiles; compare.md says what each
+# one is in these words.
+HEADLINE_MEANINGS = {
+    "dirt_cleaned": "the share of the map's dirt cleaned",
+    "efficiency": "dirt cells cleaned per step (at most 1)",
+}
+HEADLINE_METRICS = tuple(HEADLINE_MEANINGS)
+# The learning curves drawn under the bars: each one's title and the names its column may
+# have in a `svc-agent train --log` CSV (exact names first, then any column containing one).
+# read_training_log keeps these columns and plot_figure7 draws them: a curve is added here.
+LEARNING_CURVES = (
+    ("return", ("mean_return", "episode_return", "return")),
+    ("dirt cleaned (share)", ("dirt_cleaned", "mean_dirt_cleaned")),
+)
 # The agent every learner's probability of improvement is measured against.
 REFERENCE_AGENT = "greedy"
 # The full task's extra column: the share of episodes the agent ended by its own STOP.
@@ -293,9 +305,9 @@ def write_markdown(summary, path, settings, notes=(), timings=None, robust=None,
     every metric, then how it was made (every setting), how long each part took (timings:
     Markdown text), then any notes; profiles: the performance-profile images to link."""
     explain = ("Mean ± half width of the 95 % confidence interval (Student's t) over every "
-               "held-out episode of every training run. `dirt_cleaned` is the share of the "
-               "map's dirt cleaned, `efficiency` dirt cells cleaned per step (at most 1): the "
-               "paper's measure of a good cleaner is both high.")
+               "held-out episode of every training run. "
+               + ", ".join(f"`{m}` is {meaning}" for m, meaning in HEADLINE_MEANINGS.items())
+               + ": a good cleaner, by the paper's measure, scores high on each.")
     if STOP_METRIC in summary_metrics(summary):
         explain += (f" `{STOP_METRIC}` is the share of episodes the agent ended by its own "
                     "STOP (not at a wall, not truncated at max_steps).")
@@ -320,7 +332,7 @@ def write_markdown(summary, path, settings, notes=(), timings=None, robust=None,
 def read_training_log(path):
     """(steps, {metric: values}) from a `svc-agent train --log` CSV, or None if it has no
     usable columns. The step column is the first named like steps; the curves are every
-    other numeric column whose name mentions return, dirt or efficiency."""
+    other numeric column whose name contains one of LEARNING_CURVES' names."""
     try:
         with open(path, newline="") as f:
             reader = csv.DictReader(f)
@@ -334,8 +346,8 @@ def read_training_log(path):
         step_col = next((c for c in columns if "step" in c.lower()), None)
     if step_col is None or not rows:
         return None
-    wanted = [c for c in columns if c != step_col and any(
-        k in c.lower() for k in ("return", "dirt_cleaned", "efficiency"))]
+    keys = [key for _, curve_keys in LEARNING_CURVES for key in curve_keys]
+    wanted = [c for c in columns if c != step_col and any(k in c.lower() for k in keys)]
     steps, curves = [], {c: [] for c in wanted}
     for r in rows:
         try:

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "svc/sim/render.h"
+#include "svc/sim/image.h"
 
 namespace svc::sim {
 

@@ -3,9 +3,6 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <iterator>
-#include <map>
-#include <random>
-#include <set>
 #include <utility>
 
 #include "record_test_util.h"
@@ -24,37 +21,6 @@ void record(const std::string& path, const std::vector<Frame>& frames,
 std::vector<std::uint8_t> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// Where, along a sequence of 3-bit indices, the GIF LZW table reaches a code-width boundary
-// (next free code 2^k + 1, k = 4..11), fills (4096) or is reset: the pixel counts at which an
-// encoder that gets the width or reset timing off by one writes a stream that decodes wrong.
-// A plain map-based greedy LZW parse, written apart from the encoder under test. (The
-// frames after the first also code "unchanged" as the transparent index; these have one.)
-std::vector<std::size_t> lzw_boundaries(const std::vector<std::uint8_t>& seq) {
-  std::map<std::pair<int, int>, int> table;
-  int next = 10;  // 8 indices, clear 8, end 9
-  int prefix = seq[0];
-  std::vector<std::size_t> at;
-  for (std::size_t i = 1; i < seq.size(); ++i) {
-    const auto it = table.find({prefix, seq[i]});
-    if (it != table.end()) {
-      prefix = it->second;
-      continue;
-    }
-    if (next < 4096) {
-      table[{prefix, seq[i]}] = next++;
-      const int added = next - 1;
-      if (added >= 16 && (added & (added - 1)) == 0) at.push_back(i);
-      if (next == 4096) at.push_back(i);
-    } else {
-      table.clear();
-      next = 10;
-      at.push_back(i);
-    }
-    prefix = seq[i];
-  }
-  return at;
 }
 
 }  // namespace
@@ -112,32 +78,41 @@ TEST_CASE("GIF: 400x300 noise (codes up to 12 bits and many table resets) decode
   CHECK(check.run());
 }
 
-TEST_CASE("GIF: streams ending at every code-width boundary and table reset decode exactly") {
+TEST_CASE("GIF: frames of tiny and odd sizes, and a long film, decode back exactly") {
   TempDir dir;
   GifCheck check(dir);
-  Frame line(1, 30000);
-  line.noise_rect(0, 0, 1, 30000, 7);
-  std::vector<std::uint8_t> seq;
-  for (int x = 0; x < line.width; ++x) {
-    const Rgb c = line.at(0, x);
-    seq.push_back(
-        std::uint8_t(std::find(kAllColours.begin(), kAllColours.end(), c) - kAllColours.begin()));
+  // What a map of a few cells renders to at cell_px 1, and rows or columns of one pixel.
+  const std::vector<std::pair<int, int>> sizes{{1, 1},   {1, 2}, {2, 1}, {1, 257},
+                                               {257, 1}, {3, 5}, {7, 3}, {13, 17}};
+  for (const auto& [height, width] : sizes) {
+    std::vector<Frame> frames;
+    for (unsigned k = 0; k < 3; ++k) {
+      Frame f(height, width);
+      f.noise_rect(0, 0, height, width, 20 + k + unsigned(31 * height + width));
+      frames.push_back(f);
+    }
+    const std::string path =
+        dir.file("size_" + std::to_string(height) + "x" + std::to_string(width) + ".gif");
+    record(path, frames);
+    check.expect(path, frames);
   }
-  const std::vector<std::size_t> boundaries = lzw_boundaries(seq);
-  REQUIRE(boundaries.size() >= 20);  // two full cycles: widths 5..12, full, reset, twice
-  // Each length ends the stream just before, at or just after a boundary.
-  std::set<std::size_t> lengths{1, 2, 3, 4, 5, 17, 100};
-  for (std::size_t b : boundaries)
-    for (std::size_t d = 0; d <= 4; ++d)
-      if (b + d >= 2) lengths.insert(b + d - 2);
-  for (std::size_t n : lengths) {
-    if (n == 0 || n > seq.size()) continue;
-    Frame f(1, int(n));
-    std::copy(line.rgb.begin(), line.rgb.begin() + std::ptrdiff_t(n * 3), f.rgb.begin());
-    const std::string path = dir.file("line_" + std::to_string(n) + ".gif");
-    record(path, {f}, {.fps = 10, .max_frames = 1, .max_width = 65535});  // not shrunk
-    check.expect(path, {f});
+  // An episode's film: a robot sweeping a 24 x 32 room row by row for 400 frames, cleaning the
+  // dirt it enters, so every frame after the first differs from the one before in two cells.
+  std::vector<Frame> film;
+  Frame room(24 * 4, 32 * 4, kWhite);
+  room.noise_rect(4, 4, 22 * 4, 30 * 4, 9);
+  room.fill_rect(0, 0, 4, 32 * 4, kBlack);
+  room.fill_rect(23 * 4, 0, 4, 32 * 4, kBlack);
+  for (int step = 0; step < 400; ++step) {
+    const int row = 1 + (step / 30) % 22, col = 1 + step % 30;
+    Frame f = room;
+    f.fill_rect(4 * row, 4 * col, 4, 4, kRed);
+    film.push_back(f);
+    room.fill_rect(4 * row, 4 * col, 4, 4, kYellow);  // visited once the robot has left
   }
+  const std::string path = dir.file("film.gif");
+  record(path, film);
+  check.expect(path, film, std::vector<int>(film.size(), 10));
   CHECK(check.run());
 }
 

@@ -4,21 +4,14 @@
 // colours, the robot red, unknown cells grey.
 #pragma once
 
-#include <cstdint>
 #include <string>
-#include <vector>
 
 #include "svc/sim/config.h"
 #include "svc/sim/explored_map.h"
+#include "svc/sim/image.h"
 #include "svc/sim/world.h"
 
 namespace svc::sim {
-
-struct Image {
-  int height = 0;
-  int width = 0;
-  std::vector<std::uint8_t> rgb;  // height * width * 3, row-major
-};
 
 // Size of the picture: height * cell_px high; world width * cell_px plus a square sensor
 // view of the same height wide, plus world width * cell_px again in memory mode.
