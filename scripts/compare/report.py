@@ -1,6 +1,6 @@
 """The comparison's tables: every episode of every agent and training run in one CSV, the
-summary in Markdown (mean and 95 % interval of each of SPEC.md's episode metrics, per agent),
-and the statistics over training runs (IQM, stratified bootstrap intervals, probability of
+summary in Markdown (mean and 95 % interval of each of the episode metrics of docs/world.md, per
+agent), and the statistics over training runs (IQM, stratified bootstrap intervals, probability of
 improvement) of the headline metrics."""
 
 import csv
@@ -9,15 +9,28 @@ import math
 from . import aggregates
 from .stats import mean_ci95
 
-# SPEC.md's episode metrics are whatever columns `svc-agent eval --csv` writes after `agent`
-# and `seed`: svc-agent takes them from svc.proto, so a new metric needs no change here.
+# The episode metrics (docs/world.md, Infos and metrics) are whatever columns `svc-agent eval --csv`
+# writes after `agent` and `seed`: svc-agent takes them from svc.proto, so a new metric needs no
+# change here.
 ID_COLUMNS = ("agent", "seed")
 # compare.csv's columns before the metrics: which agent, which of its training runs (the
 # training seed; empty for an agent that does not train), which episode on which map.
 COMPARE_ID_COLUMNS = ("agent", "train_seed", "episode", "seed")
 # The paper's measure of a good cleaner: most of the dirt, with the fewest steps. These get
-# the statistics over training runs and the performance profiles.
-HEADLINE_METRICS = ("dirt_cleaned", "efficiency")
+# the statistics over training runs and the performance profiles; compare.md says what each
+# one is in these words.
+HEADLINE_MEANINGS = {
+    "dirt_cleaned": "the share of the map's dirt cleaned",
+    "efficiency": "dirt cells cleaned per step (at most 1)",
+}
+HEADLINE_METRICS = tuple(HEADLINE_MEANINGS)
+# The learning curves drawn under the bars: each one's title and the names its column may
+# have in a `svc-agent train --log` CSV (exact names first, then any column containing one).
+# read_training_log keeps these columns and plot_figure7 draws them: a curve is added here.
+LEARNING_CURVES = (
+    ("return", ("mean_return", "episode_return", "return")),
+    ("dirt cleaned (share)", ("dirt_cleaned", "mean_dirt_cleaned")),
+)
 # The agent every learner's probability of improvement is measured against.
 REFERENCE_AGENT = "greedy"
 # The full task's extra column: the share of episodes the agent ended by its own STOP.
@@ -93,7 +106,7 @@ def write_compare_csv(rows, path):
 
 
 def ended_by_stop(row, max_steps, collision):
-    """1.0 if the episode of this row ended by the agent's own STOP, else 0.0. SPEC ends an
+    """1.0 if the episode of this row ended by the agent's own STOP, else 0.0. The world ends an
     episode early only at a wall (collision terminate) or at STOP, and truncates it at
     max_steps; so it stopped if it ended before max_steps without a terminating wall. With
     bumps a wall never ends an episode: any early end is a STOP. (A STOP on the very step that
@@ -105,7 +118,7 @@ def ended_by_stop(row, max_steps, collision):
 
 
 def with_stop_share(rows, max_steps, collision):
-    """The rows, each with the STOP_METRIC column (0 or 1) beside SPEC's metrics."""
+    """The rows, each with the STOP_METRIC column (0 or 1) beside the world's metrics."""
     missing = [c for c in STOP_INPUTS if rows and c not in rows[0]]
     if missing:
         raise ReportError(f"the evaluations have no column {', '.join(missing)}: the share "
@@ -292,9 +305,9 @@ def write_markdown(summary, path, settings, notes=(), timings=None, robust=None,
     every metric, then how it was made (every setting), how long each part took (timings:
     Markdown text), then any notes; profiles: the performance-profile images to link."""
     explain = ("Mean ± half width of the 95 % confidence interval (Student's t) over every "
-               "held-out episode of every training run. `dirt_cleaned` is the share of the "
-               "map's dirt cleaned, `efficiency` dirt cells cleaned per step (at most 1): the "
-               "paper's measure of a good cleaner is both high.")
+               "held-out episode of every training run. "
+               + ", ".join(f"`{m}` is {meaning}" for m, meaning in HEADLINE_MEANINGS.items())
+               + ": a good cleaner, by the paper's measure, scores high on each.")
     if STOP_METRIC in summary_metrics(summary):
         explain += (f" `{STOP_METRIC}` is the share of episodes the agent ended by its own "
                     "STOP (not at a wall, not truncated at max_steps).")
@@ -319,7 +332,7 @@ def write_markdown(summary, path, settings, notes=(), timings=None, robust=None,
 def read_training_log(path):
     """(steps, {metric: values}) from a `svc-agent train --log` CSV, or None if it has no
     usable columns. The step column is the first named like steps; the curves are every
-    other numeric column whose name mentions return, dirt or efficiency."""
+    other numeric column whose name contains one of LEARNING_CURVES' names."""
     try:
         with open(path, newline="") as f:
             reader = csv.DictReader(f)
@@ -333,8 +346,8 @@ def read_training_log(path):
         step_col = next((c for c in columns if "step" in c.lower()), None)
     if step_col is None or not rows:
         return None
-    wanted = [c for c in columns if c != step_col and any(
-        k in c.lower() for k in ("return", "dirt_cleaned", "efficiency"))]
+    keys = [key for _, curve_keys in LEARNING_CURVES for key in curve_keys]
+    wanted = [c for c in columns if c != step_col and any(k in c.lower() for k in keys)]
     steps, curves = [], {c: [] for c in wanted}
     for r in rows:
         try:

@@ -3,8 +3,9 @@
 The replies to resets and steps are read by ``svc_client.wire`` straight from the received
 bytes; ``decode_batch`` here reads a parsed protobuf ``Batch``, for the replies the fast
 reader leaves to protobuf (and for tests). Both give the same ``DecodedBatch``: writable
-arrays, one per field, the metrics by SPEC.md's names from svc.proto's descriptors
-(``vocabulary``; the proto's ``episode_return`` is ``"return"``).
+arrays, one per field, the metrics by their names from svc.proto's descriptors
+(``vocabulary``; the proto's ``episode_return`` is the metric ``"return"``, docs/world.md,
+Infos and metrics).
 """
 
 from __future__ import annotations
