@@ -37,7 +37,7 @@ def main() -> int:
         def refuse(*_: object) -> None:
             raise wire.WireFormatError("protobuf's parser asked for")
         wire.read_batch_payload = refuse
-    # Moves only and SPEC.md's default configuration, as bench/wire/step_loop.
+    # Moves only and the world's default configuration, as bench/wire/step_loop.
     rng = np.random.default_rng(1)
     actions = [rng.integers(0, 4, size=args.copies).astype(np.uint8) for _ in range(8)]
     with SvcVectorEnv(args.endpoint, args.copies, seed=100, collision="bump") as envs:

@@ -8,7 +8,7 @@ receives the reply), as the server serves them. It follows SB3's conventions, as
 * the server resets an ended copy in the same step (autoreset ``same_step``): ``dones[i]``
   is terminated or truncated, the observation returned is the new episode's first, and
   ``infos[i]`` holds the ended episode's last observation (``"terminal_observation"``),
-  ``"TimeLimit.truncated"`` (truncated and not terminated), SPEC.md's metrics of the ended
+  ``"TimeLimit.truncated"`` (truncated and not terminated), the world's metrics (docs/world.md, Infos and metrics) of the ended
   episode and ``"episode"`` (``r``, ``l``, ``t``, as SB3's Monitor writes them, so SB3
   logs ``ep_rew_mean`` without a wrapper); ``reset_infos[i]`` the new episode's first info;
 * ``seed(s)`` makes the next ``reset()`` re-seed copy i with s + i (``set_options`` takes
@@ -304,7 +304,7 @@ class OneHotCells(BaseFeaturesExtractor):
 
 
 def _info_dicts(arrays: Dict[str, np.ndarray], step: bool) -> List[Dict[str, Any]]:
-    """One dict of SPEC.md's metrics (Python numbers) per copy, as SvcEnv's info; a step's
+    """One dict of the world's metrics (Python numbers) per copy, as SvcEnv's info; a step's
     also holds ``"TimeLimit.truncated"``, False until an episode ends (DummyVecEnv's
     layout)."""
     columns = [arrays[key].tolist() for key in INFO_KEYS]

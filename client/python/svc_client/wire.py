@@ -61,7 +61,7 @@ _INFOS = _number(pb.Batch, "infos")
 _FINAL_COPIES = _number(pb.Batch, "final_copies")
 _FINAL_OBSERVATIONS = _number(pb.Batch, "final_observations")
 _FINAL_INFOS = _number(pb.Batch, "final_infos")
-# Infos' field number -> (SPEC name, numpy dtype); uint32 metrics travel as varints.
+# Infos' field number -> (metric name, numpy dtype); uint32 metrics travel as varints.
 _METRIC_FIELDS = {_number(pb.Infos, m.field): (m.name, np.dtype(m.dtype)) for m in METRICS}
 _METRIC_DTYPES = tuple(_METRIC_FIELDS.values())
 _METRIC_NAMES = tuple(name for name, _ in _METRIC_DTYPES)
