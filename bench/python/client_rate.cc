@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
   }
   const int copies = std::atoi(argv[2]);
   svc::Client client(argv[1]);
-  const svc::v1::EnvConfig config;  // the world's defaults (docs/world.md, Configuration), as wire_bench and client_bench.py
+  const svc::v1::EnvConfig config;  // the world's defaults (docs/world.md, Configuration), as
+                                    // wire_bench and client_bench.py
   const std::uint64_t handle = client.make(config, copies, 100).handle;
   client.reset(handle);
   // Moves only, as wire_bench: STOP would end most episodes at once and measure resets.
