@@ -124,9 +124,11 @@ std::size_t DistanceField::raise() {
         for (const std::ptrdiff_t o : neighbours) {
           std::uint32_t* const n = distance + e.index + o;
           if (*n != level) continue;
-          const bool supported =
-              (n[neighbours[0]] == e.distance) | (n[neighbours[1]] == e.distance) |
-              (n[neighbours[2]] == e.distance) | (n[neighbours[3]] == e.distance);
+          // Bitwise on 0/1 ints: no short-circuit branches in this hot loop.
+          const bool supported = (static_cast<int>(n[neighbours[0]] == e.distance) |
+                                  static_cast<int>(n[neighbours[1]] == e.distance) |
+                                  static_cast<int>(n[neighbours[2]] == e.distance) |
+                                  static_cast<int>(n[neighbours[3]] == e.distance)) != 0;
           *n = supported ? level : kNone;
           *out = {static_cast<std::uint32_t>(n - distance), level};
           out += !supported;
