@@ -41,6 +41,10 @@ set_target_properties(svc_infos_reader PROPERTIES
   PREFIX "" OUTPUT_NAME "_infos_reader" SUFFIX ".so"
   C_STANDARD 11 C_STANDARD_REQUIRED ON
   LIBRARY_OUTPUT_DIRECTORY ${SVC_PYTHON_DIR}/svc_client)
+# Never sanitized (SVC_SANITIZE adds its flags to every target of the tree): it is loaded into
+# Debian's Python, which is not, and an ASan-built object there aborts the interpreter ("ASan
+# runtime does not come first"). test_wire checks it against protobuf's parser either way.
+set_target_properties(svc_infos_reader PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS "")
 add_dependencies(svc_client_python svc_infos_reader)
 install(TARGETS svc_infos_reader
   LIBRARY DESTINATION ${SVC_PYTHON_INSTALL_DIR}/svc_client
