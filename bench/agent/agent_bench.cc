@@ -55,7 +55,8 @@ std::string json_key(std::string label) {
 struct Task {
   std::string name;
   int side;
-  bool full;  // the full task (memory observation, STOP, the world's episode), else the horizon task
+  bool
+      full;  // the full task (memory observation, STOP, the world's episode), else the horizon task
 };
 
 // scripts/compare_agents' settings of `task` (TASKS, FULL_SETS) and `algo`'s LEARNERS row

@@ -17,7 +17,7 @@ from .batch import info_at
 from .config import make_config
 from .curve import CurveKeys
 from .errors import ResetNeeded
-from .handle import RemoteHandle, seed_or_random
+from .handle import HandleOwner, RemoteHandle
 from .spaces import HAVE_GYMNASIUM, make_box, make_discrete
 from .transport import DEFAULT_ADDRESS, Connection
 
@@ -31,7 +31,7 @@ else:
 __all__ = ["SvcEnv"]
 
 
-class SvcEnv(_EnvBase):  # type: ignore[misc, valid-type]
+class SvcEnv(HandleOwner, _EnvBase):  # type: ignore[misc, valid-type]
     """A smart-vacuum-cleaner environment served by ``svc-server`` at ``address``.
 
     ``**config`` are EnvConfig's fields (``height=12, width=12, max_steps=200, generator="rooms",
@@ -57,14 +57,8 @@ class SvcEnv(_EnvBase):  # type: ignore[misc, valid-type]
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         env_config = make_config(type(self).__name__, config)  # before any network traffic
         self.render_mode = render_mode
-        self._connection = Connection(address, timeout, curve=curve)
-        try:
-            self._handle = RemoteHandle(self._connection, env_config, 1, seed_or_random(seed),
-                                        pb.AUTORESET_MODE_DISABLED)
-        except BaseException:
-            self._connection.close()
-            raise
-        spec = self._handle.spec
+        spec = self._open_handle(address, timeout, curve, env_config, 1, seed,
+                                 pb.AUTORESET_MODE_DISABLED).spec
         #: The server's EnvSpec (svc.v1.EnvSpec): shapes, bounds, the config in force.
         self.server_spec: Any = spec
         self.action_names: Tuple[str, ...] = tuple(spec.action_names)
@@ -75,18 +69,6 @@ class SvcEnv(_EnvBase):  # type: ignore[misc, valid-type]
         self.max_steps: int = int(spec.max_steps)
         self._needs_reset = True
         self._closed = False
-
-    @property
-    def handle(self) -> int:
-        """The server's handle id (for logs)."""
-        assert self._handle is not None
-        return self._handle.handle
-
-    @property
-    def connection(self) -> Connection:
-        """The connection (its ``server_hello`` holds the server's version and limits)."""
-        assert self._connection is not None
-        return self._connection
 
     def reset(self, seed: Optional[int] = None,
               options: Optional[Dict[str, Any]] = None) -> Tuple[np.ndarray, Dict[str, Any]]:

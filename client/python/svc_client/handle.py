@@ -17,7 +17,7 @@ from .errors import InvalidArgumentError, ProtocolError, SvcError, Unimplemented
 from .transport import Connection, PendingCall
 from .wire import encode_step
 
-__all__ = ["RemoteHandle", "AUTORESET_MODES", "random_seed", "seed_or_random"]
+__all__ = ["RemoteHandle", "HandleOwner", "AUTORESET_MODES", "random_seed", "seed_or_random"]
 
 #: Gymnasium 1.x's autoreset mode names -> svc.proto's AutoresetMode.
 AUTORESET_MODES = {
@@ -168,3 +168,34 @@ def seed_or_random(seed: Optional[int]) -> int:
     """The make seed: the user's, or a fresh random one (so two unseeded envs differ)."""
     return random_seed() if seed is None else _seed_value(seed)
 
+
+class HandleOwner:
+    """What SvcEnv, SvcVectorEnv and the SB3 SvcVecEnv share: one Connection and one
+    RemoteHandle on it, opened together (the connection is closed again when the handle
+    cannot be made), and their ``handle`` and ``connection`` for the user."""
+
+    _connection: Optional[Connection]
+    _handle: Optional[RemoteHandle]
+
+    def _open_handle(self, address: str, timeout: float, curve: Any, config: Any,
+                     num_copies: int, seed: Optional[int], autoreset: int) -> RemoteHandle:
+        self._connection = Connection(address, timeout, curve=curve)
+        try:
+            self._handle = RemoteHandle(self._connection, config, num_copies,
+                                        seed_or_random(seed), autoreset)
+        except BaseException:
+            self._connection.close()
+            raise
+        return self._handle
+
+    @property
+    def handle(self) -> int:
+        """The server's handle id (for logs)."""
+        assert self._handle is not None
+        return self._handle.handle
+
+    @property
+    def connection(self) -> Connection:
+        """The connection (its ``server_hello`` holds the server's version and limits)."""
+        assert self._connection is not None
+        return self._connection

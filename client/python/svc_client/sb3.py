@@ -54,7 +54,7 @@ from .batch import DecodedBatch
 from .config import make_config
 from .curve import CurveKeys
 from .errors import ResetNeeded, SvcError
-from .handle import RemoteHandle, seed_or_random
+from .handle import HandleOwner, RemoteHandle
 from .transport import DEFAULT_ADDRESS, Connection, PendingCall
 from .vocabulary import INFO_KEYS
 
@@ -68,7 +68,7 @@ SHARED_ATTRIBUTES = ("render_mode", "observation_space", "action_space", "metada
 COPY_METHODS = ("render", "reset", "get_wrapper_attr")
 
 
-class SvcVecEnv(VecEnv):
+class SvcVecEnv(HandleOwner, VecEnv):
     """``num_envs`` copies of one configuration on the server at ``address``, stepped by one
     request; copy i is seeded with ``seed + i`` (``None``: a random seed).
 
@@ -90,14 +90,8 @@ class SvcVecEnv(VecEnv):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         env_config = make_config(type(self).__name__, config)
-        self._connection = Connection(address, timeout, curve=curve)
-        try:
-            self._handle = RemoteHandle(self._connection, env_config, num_envs,
-                                        seed_or_random(seed), pb.AUTORESET_MODE_SAME_STEP)
-        except BaseException:
-            self._connection.close()
-            raise
-        spec = self._handle.spec
+        spec = self._open_handle(address, timeout, curve, env_config, num_envs, seed,
+                                 pb.AUTORESET_MODE_SAME_STEP).spec
         #: The server's EnvSpec (svc.v1.EnvSpec): shapes, bounds, the config in force.
         self.server_spec: Any = spec
         self.action_names = tuple(spec.action_names)
@@ -113,18 +107,6 @@ class SvcVecEnv(VecEnv):
         self._t_start = time.time()
         self._needs_reset = True
         self.closed = False
-
-    @property
-    def handle(self) -> int:
-        """The server's handle id (for logs)."""
-        assert self._handle is not None
-        return self._handle.handle
-
-    @property
-    def connection(self) -> Connection:
-        """The connection (its ``server_hello`` holds the server's version and limits)."""
-        assert self._connection is not None
-        return self._connection
 
     # -- SB3's VecEnv ---------------------------------------------------------------------
 

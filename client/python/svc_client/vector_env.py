@@ -18,7 +18,7 @@ from .batch import DecodedBatch, INFO_KEYS
 from .config import make_config
 from .curve import CurveKeys
 from .errors import InvalidArgumentError, ResetNeeded
-from .handle import AUTORESET_MODES, RemoteHandle, seed_or_random
+from .handle import AUTORESET_MODES, HandleOwner, RemoteHandle
 from .spaces import HAVE_GYMNASIUM, make_box, make_discrete, make_multi_discrete
 from .transport import DEFAULT_ADDRESS, Connection
 
@@ -55,7 +55,7 @@ def _with_masks(arrays: Dict[str, np.ndarray], mask: np.ndarray) -> Dict[str, An
     return out
 
 
-class SvcVectorEnv(_VectorBase):  # type: ignore[misc, valid-type]
+class SvcVectorEnv(HandleOwner, _VectorBase):  # type: ignore[misc, valid-type]
     """``num_envs`` copies of one configuration, copy i seeded with ``seed + i``.
 
     ``autoreset_mode``: ``"next_step"`` (default; the step after an episode ends ignores
@@ -88,14 +88,8 @@ class SvcVectorEnv(_VectorBase):  # type: ignore[misc, valid-type]
                                            if _GYM_AUTORESET is not None else mode)
         self.render_mode = render_mode
         self.num_envs = num_envs
-        self._connection = Connection(address, timeout, curve=curve)
-        try:
-            self._handle = RemoteHandle(self._connection, env_config, num_envs,
-                                        seed_or_random(seed), AUTORESET_MODES[mode])
-        except BaseException:
-            self._connection.close()
-            raise
-        spec = self._handle.spec
+        spec = self._open_handle(address, timeout, curve, env_config, num_envs, seed,
+                                 AUTORESET_MODES[mode]).spec
         shape = self._handle.observation_shape
         self.server_spec: Any = spec
         self.action_names: Tuple[str, ...] = tuple(spec.action_names)
@@ -109,18 +103,6 @@ class SvcVectorEnv(_VectorBase):  # type: ignore[misc, valid-type]
         self._needs_reset = True
         #: Gymnasium's VectorEnv attribute: True after close().
         self.closed = False
-
-    @property
-    def handle(self) -> int:
-        """The server's handle id (for logs)."""
-        assert self._handle is not None
-        return self._handle.handle
-
-    @property
-    def connection(self) -> Connection:
-        """The connection (its ``server_hello`` holds the server's version and limits)."""
-        assert self._connection is not None
-        return self._connection
 
     def reset(self, seed: Union[int, Sequence[Optional[int]], None] = None,
               options: Optional[Dict[str, Any]] = None) -> Tuple[np.ndarray, Dict[str, Any]]:
