@@ -135,6 +135,7 @@ int main(int argc, char** argv) {
       "#define SVC_V1_ACTIONS(X)";
   const auto* actions = svc::v1::Action_descriptor();
   int moves = 0;
+  std::string rows, cols;  // the offsets as initialiser lists, indexed by action
   for (int i = 0; i < actions->value_count(); ++i) {
     const auto& value = *actions->value(i);
     const int row = value.options().GetExtension(svc::v1::row_offset);
@@ -148,11 +149,17 @@ int main(int argc, char** argv) {
       return 1;
     }
     moves += moving;
+    rows += (i ? ", " : "") + std::to_string(row);
+    cols += (i ? ", " : "") + std::to_string(col);
     out += " \\\n  X(" + constant_name(value.name(), "ACTION_") + ", \"" + value.name().substr(7) +
            "\", " + std::to_string(value.number()) + ", " + std::to_string(row) + ", " +
            std::to_string(col) + ")";
   }
   out += "\n#define SVC_V1_MOVES " + std::to_string(moves);
+  out +=
+      "\n// Each action's row and column offset, indexed by action number: "
+      "int kRow[] = {SVC_V1_ACTION_ROWS};\n#define SVC_V1_ACTION_ROWS " +
+      rows + "\n#define SVC_V1_ACTION_COLS " + cols;
 
   // The memory observation's planes, svc.proto's OBSERVATION_MODE_MEMORY.
   const auto& memory =

@@ -47,12 +47,8 @@ constexpr int kSummaries = 4;
 constexpr int kCompassInputs = kCompassTargets * (kMoves + 1);
 
 // Each move's row and column offset (svc.proto's Action), indexed by action.
-#define SVC_ACTION_ROW(constant, name, number, row, col) row,
-constexpr int kMoveRow[] = {SVC_V1_ACTIONS(SVC_ACTION_ROW)};
-#undef SVC_ACTION_ROW
-#define SVC_ACTION_COL(constant, name, number, row, col) col,
-constexpr int kMoveCol[] = {SVC_V1_ACTIONS(SVC_ACTION_COL)};
-#undef SVC_ACTION_COL
+constexpr int kMoveRow[] = {SVC_V1_ACTION_ROWS};
+constexpr int kMoveCol[] = {SVC_V1_ACTION_COLS};
 
 int memory_fine_inputs(const FeatureSpec& s) {
   return kLevelPlanes * s.frame_cells + (s.bumper ? kMoves : 0) + kSummaries +

@@ -8,12 +8,8 @@ namespace svc::agent {
 namespace {
 
 // Each move's row and column offset (svc.proto's Action), indexed by action.
-#define SVC_ACTION_ROW(constant, name, number, row, col) row,
-constexpr int kRow[] = {SVC_V1_ACTIONS(SVC_ACTION_ROW)};
-#undef SVC_ACTION_ROW
-#define SVC_ACTION_COL(constant, name, number, row, col) col,
-constexpr int kCol[] = {SVC_V1_ACTIONS(SVC_ACTION_COL)};
-#undef SVC_ACTION_COL
+constexpr int kRow[] = {SVC_V1_ACTION_ROWS};
+constexpr int kCol[] = {SVC_V1_ACTION_COLS};
 constexpr int kMoves = SVC_V1_MOVES;
 
 constexpr std::uint8_t dirt_gray() {

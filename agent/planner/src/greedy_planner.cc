@@ -11,12 +11,8 @@ namespace {
 
 // The moves (the actions but STOP) and each one's row and column offset: svc.proto's Action.
 constexpr int kNumMoves = SVC_V1_MOVES;
-#define SVC_PLANNER_ROW(constant, name, number, row, col) row,
-constexpr int kMoveDRow[] = {SVC_V1_ACTIONS(SVC_PLANNER_ROW)};
-#undef SVC_PLANNER_ROW
-#define SVC_PLANNER_COL(constant, name, number, row, col) col,
-constexpr int kMoveDCol[] = {SVC_V1_ACTIONS(SVC_PLANNER_COL)};
-#undef SVC_PLANNER_COL
+constexpr int kMoveDRow[] = {SVC_V1_ACTION_ROWS};
+constexpr int kMoveDCol[] = {SVC_V1_ACTION_COLS};
 
 // The grey levels (BT.601 luma of the paper's colours) and cell numbers of docs/world.md,
 // Grid and cells.

@@ -24,12 +24,8 @@ inline constexpr std::array<std::string_view, kNumActions> kActionNames = {
     SVC_V1_ACTIONS(SVC_SIM_ACTION_NAME)};
 #undef SVC_SIM_ACTION_NAME
 // Row and column change of each action.
-#define SVC_SIM_ACTION_ROW(constant, name, number, row, col) row,
-inline constexpr std::array<int, kNumActions> kActionDRow = {SVC_V1_ACTIONS(SVC_SIM_ACTION_ROW)};
-#undef SVC_SIM_ACTION_ROW
-#define SVC_SIM_ACTION_COL(constant, name, number, row, col) col,
-inline constexpr std::array<int, kNumActions> kActionDCol = {SVC_V1_ACTIONS(SVC_SIM_ACTION_COL)};
-#undef SVC_SIM_ACTION_COL
+inline constexpr std::array<int, kNumActions> kActionDRow = {SVC_V1_ACTION_ROWS};
+inline constexpr std::array<int, kNumActions> kActionDCol = {SVC_V1_ACTION_COLS};
 
 static_assert(kNumActions == 5 && kNumMoves == 4 && static_cast<int>(Action::kStop) == 4,
               "Env::step() and VectorEnv name the actions 0..4 in their errors");
