@@ -104,10 +104,7 @@ class SvcEnv(HandleOwner, _EnvBase):  # type: ignore[misc, valid-type]
         if getattr(self, "_closed", True):
             return
         self._closed = True
-        if self._handle is not None:
-            self._handle.close()
-        if self._connection is not None:
-            self._connection.close()
+        self._close_handle()
 
     @property
     def unwrapped(self) -> "SvcEnv":
@@ -124,11 +121,3 @@ class SvcEnv(HandleOwner, _EnvBase):  # type: ignore[misc, valid-type]
     def __repr__(self) -> str:
         addr = self._connection.address if self._connection else "?"
         return f"SvcEnv<{addr} handle={self._handle.handle if self._handle else '?'}>"
-
-    def __del__(self) -> None:
-        # No network call here: only drop the socket. The server reaps idle handles.
-        try:
-            if self._connection is not None:
-                self._connection.close()
-        except Exception:
-            pass

@@ -188,6 +188,21 @@ class HandleOwner:
             raise
         return self._handle
 
+    def _close_handle(self) -> None:
+        """Closes the handle on the server, then the connection."""
+        if self._handle is not None:
+            self._handle.close()
+        if self._connection is not None:
+            self._connection.close()
+
+    def __del__(self) -> None:
+        # No network call here: only drop the socket. The server reaps idle handles.
+        try:
+            if getattr(self, "_connection", None) is not None:
+                self._connection.close()  # type: ignore[union-attr]
+        except Exception:
+            pass
+
     @property
     def handle(self) -> int:
         """The server's handle id (for logs)."""

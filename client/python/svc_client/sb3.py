@@ -175,10 +175,7 @@ class SvcVecEnv(HandleOwner, VecEnv):
         try:
             self._drain()
         finally:
-            if self._handle is not None:
-                self._handle.close()
-            if self._connection is not None:
-                self._connection.close()
+            self._close_handle()
 
     def get_images(self) -> Sequence[Optional[np.ndarray]]:
         """Every copy's Figure 3 picture (one render request each)."""
@@ -261,12 +258,6 @@ class SvcVecEnv(HandleOwner, VecEnv):
         except SvcError:
             pass  # the step is cancelled: its error goes with it
 
-    def __del__(self) -> None:
-        try:
-            if self._connection is not None:
-                self._connection.close()
-        except Exception:
-            pass
 
 
 class OneHotCells(BaseFeaturesExtractor):

@@ -181,10 +181,7 @@ class SvcVectorEnv(HandleOwner, _VectorBase):  # type: ignore[misc, valid-type]
         if getattr(self, "closed", True) or self._connection is None:
             return
         self.closed = True
-        if self._handle is not None:
-            self._handle.close()
-        if self._connection is not None:
-            self._connection.close()
+        self._close_handle()
 
     @property
     def unwrapped(self) -> "SvcVectorEnv":
@@ -197,10 +194,3 @@ class SvcVectorEnv(HandleOwner, _VectorBase):  # type: ignore[misc, valid-type]
     def __exit__(self, *exc: object) -> bool:
         self.close()
         return False
-
-    def __del__(self) -> None:
-        try:
-            if self._connection is not None:
-                self._connection.close()
-        except Exception:
-            pass
