@@ -270,6 +270,21 @@ class CommandLines(unittest.TestCase):
             self.assertEqual(r.returncode, 2, r.stderr)
             self.assertIn(message, r.stderr)
 
+    def test_untrained_evaluates_each_learner_without_a_checkpoint_on_the_same_maps(self):
+        plain = dry_run("--task", "full", "--no-compass")
+        self.assertFalse([s for s in plain if s.endswith("untrained")])
+        commands = dry_run("--task", "full", "--no-compass", "--untrained")
+        table = load_script_table().LEARNERS["full-no-compass"]
+        for name, budget in table.items():
+            trained, untrained = commands[f"eval {name}"], commands[f"eval {name} untrained"]
+            self.assertIsNone(value(untrained, "--load"))
+            self.assertIsNotNone(value(trained, "--load"))
+            self.assertEqual(values(untrained, "--set"), list(budget.sets))
+            self.assertEqual(values(untrained, "--param"), list(budget.params))
+            for flag in ("--seed", "--episodes", "--envs", "--height", "--max-steps"):
+                self.assertEqual(value(untrained, flag), value(trained, flag), flag)
+        self.assertNotIn("eval random untrained", commands)
+
     def test_deterministic_reaches_the_learners_evaluations_only(self):
         plain = dry_run("--agents", "greedy,a2c")
         self.assertNotIn("--deterministic", plain["eval a2c"])
