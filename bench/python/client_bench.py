@@ -6,8 +6,9 @@
 (a) batched steps: SvcVectorEnv against the C++ client (bench/python/client_rate) on the
     same server, N copies a request, their windows taken in turn so that the machine's load
     hits both alike; also the Python client through protobuf's parser (the path before
-    svc_client.wire) and with numpy decoding the metrics (no _infos_reader.so), in the same
-    windows;
+    svc_client.wire), with the reply walked in Python (no compiled reply reader, the
+    metrics still read by its compiled Infos reader) and with numpy decoding the metrics
+    (no _reply_reader.so at all), in the same windows;
 (b) where a Python step's time goes at 256 copies: sending, waiting for the reply, reading
     it (svc_client.wire, and protobuf's parser on the same bytes), shaping Gymnasium's infos;
 (c) with Stable-Baselines3 (when importable; ../shared/vendor beside the checkout): SvcVecEnv
@@ -125,27 +126,31 @@ class CppClient:
 @contextmanager
 def protobuf_parser() -> Iterator[None]:
     """Replies read by protobuf's parser and decode_batch: the client before svc_client.wire."""
-    fast = wire.read_batch_payload
+    fast, compiled = wire.read_batch_payload, wire.reply_reader
 
     def refuse(*_: Any) -> Any:
         raise wire.WireFormatError("benchmark: protobuf's parser")
 
-    wire.read_batch_payload = refuse
+    wire.read_batch_payload, wire.reply_reader = refuse, None
     try:
         yield
     finally:
-        wire.read_batch_payload = fast
+        wire.read_batch_payload, wire.reply_reader = fast, compiled
 
 
 @contextmanager
-def numpy_infos_reader() -> Iterator[None]:
-    """svc_client.wire with the metrics decoded by numpy (no compiled _infos_reader.so)."""
-    compiled = wire.infos_reader
-    wire.infos_reader = None
+def python_walk(numpy_metrics: bool = False) -> Iterator[None]:
+    """svc_client.wire without the compiled reply reader: the reply's fields walked in
+    Python, the metrics read by the compiled Infos reader or (``numpy_metrics``) by numpy
+    (the client where no _reply_reader.so is built)."""
+    compiled = wire.reply_reader, wire.infos_reader
+    wire.reply_reader = None
+    if numpy_metrics:
+        wire.infos_reader = None
     try:
         yield
     finally:
-        wire.infos_reader = compiled
+        wire.reply_reader, wire.infos_reader = compiled
 
 
 def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
@@ -161,13 +166,15 @@ def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
             envs.step(actions[k & 7])
 
         runs: Dict[str, List[Tuple[float, float]]] = {"cpp": [], "python": [],
-                                                      "python_numpy": [],
+                                                      "python_walk": [], "python_numpy": [],
                                                       "python_protobuf": []}
         try:
             for _ in range(windows):
                 runs["cpp"].append(cpp.window(seconds))
                 runs["python"].append(window(py_step, seconds, n))
-                with numpy_infos_reader():
+                with python_walk():
+                    runs["python_walk"].append(window(py_step, seconds, n))
+                with python_walk(numpy_metrics=True):
                     runs["python_numpy"].append(window(py_step, seconds, n))
                 with protobuf_parser():
                     runs["python_protobuf"].append(window(py_step, seconds, n))
@@ -178,7 +185,7 @@ def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
         # Each round's windows back to back see about the same load: their ratio, the
         # median over the rounds, is steadier than a ratio of bests taken apart.
         paired = {key: float(np.median([p[0] / c[0] for p, c in zip(runs[key], runs["cpp"])]))
-                  for key in ("python", "python_numpy", "python_protobuf")}
+                  for key in ("python", "python_walk", "python_numpy", "python_protobuf")}
         row = {"copies": n, "cpp_steps_per_s": best["cpp"][0],
                "python_steps_per_s": best["python"][0],
                "python_protobuf_steps_per_s": best["python_protobuf"][0],
@@ -186,6 +193,10 @@ def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
                "python_protobuf_over_cpp": best["python_protobuf"][0] / best["cpp"][0],
                "python_over_cpp_median_round": paired["python"],
                "python_protobuf_over_cpp_median_round": paired["python_protobuf"],
+               "python_walk_steps_per_s": best["python_walk"][0],
+               "python_walk_over_cpp": best["python_walk"][0] / best["cpp"][0],
+               "python_walk_over_cpp_median_round": paired["python_walk"],
+               "cpu_us_per_request_python_walk": best["python_walk"][1],
                "python_numpy_steps_per_s": best["python_numpy"][0],
                "python_numpy_over_cpp": best["python_numpy"][0] / best["cpp"][0],
                "python_numpy_over_cpp_median_round": paired["python_numpy"],
@@ -201,7 +212,11 @@ def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
               f"{row['python_protobuf_over_cpp_median_round']:.2f}x; client CPU us/request: C++ "
               f"{row['cpu_us_per_request_cpp']:.0f}, Python {row['cpu_us_per_request_python']:.0f}"
               f", via protobuf {row['cpu_us_per_request_python_protobuf']:.0f}", flush=True)
-        print(f"    Python with numpy's metrics reader (no _infos_reader.so) "
+        print(f"    Python walking the reply (no compiled reply reader) "
+              f"{row['python_walk_steps_per_s']:10.0f} ({row['python_walk_over_cpp']:.2f}x, "
+              f"median round {row['python_walk_over_cpp_median_round']:.2f}x, client CPU "
+              f"{row['cpu_us_per_request_python_walk']:.0f} us/request)", flush=True)
+        print(f"    Python with numpy's metrics reader (no _reply_reader.so) "
               f"{row['python_numpy_steps_per_s']:10.0f} ({row['python_numpy_over_cpp']:.2f}x, "
               f"median round {row['python_numpy_over_cpp_median_round']:.2f}x, client CPU "
               f"{row['cpu_us_per_request_python_numpy']:.0f} us/request)", flush=True)
@@ -228,13 +243,22 @@ def breakdown(address: str, copies: int, repeats: int) -> Dict[str, float]:
     actions = moves(copies)
     parts: Dict[str, List[float]] = {"send": [], "wait_and_receive": [], "read_wire": []}
     frame = None
+    shape = handle.observation_shape
+
+    def read_reply() -> Any:
+        """What the client does with the frame: the compiled reader's one call, else the
+        Python walk (the head read again: the call reads it too)."""
+        read = wire.read_reply(frame, shape, wire.RESPONSE_STEP)
+        if read is not None and read[1] is not None:
+            return read
+        return wire.read_batch_payload(frame, offset, length, shape)
     for k in range(repeats):
         t0 = time.perf_counter()
         pending = handle.send_step(actions[k & 7])
         t1 = time.perf_counter()
-        frame, (_, _, offset, length) = connection._receive_frame(pending)
+        frame, (_, _, offset, length), _ = connection._receive_frame(pending)
         t2 = time.perf_counter()
-        fields, _ = wire.read_batch_payload(frame, offset, length, handle.observation_shape)
+        read_reply()
         t3 = time.perf_counter()
         parts["send"].append(t1 - t0)
         parts["wait_and_receive"].append(t2 - t1)
@@ -254,8 +278,7 @@ def breakdown(address: str, copies: int, repeats: int) -> Dict[str, float]:
         repeats, lambda: decode_batch(parsed.step.batch, handle.observation_shape))
     batch = connection.receive_batch(handle.send_step(actions[0]), handle.observation_shape)[0]
     out["gymnasium_infos"] = best_of(repeats, lambda: envs._infos(batch))
-    out["read_wire_best"] = best_of(repeats, lambda: wire.read_batch_payload(
-        frame, offset, length, handle.observation_shape))
+    out["read_wire_best"] = best_of(repeats, read_reply)
     envs.close()
     print(f"(b) one Python step of {copies} copies, µs (median): send {out['send']:.0f}, "
           f"wait for and receive the reply {out['wait_and_receive']:.0f}, read it "

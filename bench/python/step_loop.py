@@ -3,10 +3,12 @@
 counting what a step costs the Python client under callgrind (instructions.sh), which the
 machine's load cannot change as it changes times; bench/wire/step_loop is the C++ client's.
 
-    step_loop.py ENDPOINT COPIES STEPS [--protobuf]
+    step_loop.py ENDPOINT COPIES STEPS [--python-walk | --numpy-metrics | --protobuf]
 
---protobuf reads the replies with protobuf's parser and decode_batch, the path before
-svc_client.wire, to compare with.
+The replies are read by svc_client.wire's compiled reply reader (one call a reply), or
+walked in Python with the metrics read by its compiled Infos reader (--python-walk) or by
+numpy (--numpy-metrics: the client where no _reply_reader.so is built), or by protobuf's
+parser and decode_batch (--protobuf: the path before svc_client.wire), to compare with.
 """
 
 from __future__ import annotations
@@ -23,16 +25,20 @@ def main() -> int:
     parser.add_argument("endpoint")
     parser.add_argument("copies", type=int)
     parser.add_argument("steps", type=int)
-    parser.add_argument("--protobuf", action="store_true")
-    parser.add_argument("--numpy-metrics", action="store_true",
-                        help="decode the metrics with numpy (no _infos_reader.so)")
+    variant = parser.add_mutually_exclusive_group()
+    variant.add_argument("--python-walk", action="store_true",
+                         help="walk the reply in Python (no compiled reply reader)")
+    variant.add_argument("--numpy-metrics", action="store_true",
+                         help="walk the reply in Python, the metrics decoded by numpy")
+    variant.add_argument("--protobuf", action="store_true")
     args = parser.parse_args()
-    if args.numpy_metrics:
-        from svc_client import wire
+    from svc_client import wire
 
+    if args.python_walk or args.numpy_metrics or args.protobuf:
+        wire.reply_reader = None
+    if args.numpy_metrics:
         wire.infos_reader = None
     if args.protobuf:
-        from svc_client import wire
 
         def refuse(*_: object) -> None:
             raise wire.WireFormatError("protobuf's parser asked for")

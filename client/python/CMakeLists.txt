@@ -32,20 +32,21 @@ install(DIRECTORY ${SVC_PYTHON_DIR}/svc_client ${SVC_PYTHON_DIR}/svc
   FILES_MATCHING PATTERN "*.py"
   PATTERN "__pycache__" EXCLUDE)
 
-# svc_client.wire's compiled Infos reader (_infos_reader.c), loaded with ctypes: a plain
-# shared object beside the package, no Python headers. Without it the reader uses numpy.
+# svc_client.wire's compiled reply reader (_reply_reader.c), loaded with ctypes: a plain
+# shared object beside the package, no Python headers. Without it the reader walks the reply
+# in Python and decodes the metrics with numpy.
 enable_language(C)
-add_library(svc_infos_reader MODULE svc_client/_infos_reader.c)
-target_link_libraries(svc_infos_reader PRIVATE svc_warnings)
-set_target_properties(svc_infos_reader PROPERTIES
-  PREFIX "" OUTPUT_NAME "_infos_reader" SUFFIX ".so"
+add_library(svc_reply_reader MODULE svc_client/_reply_reader.c)
+target_link_libraries(svc_reply_reader PRIVATE svc_warnings)
+set_target_properties(svc_reply_reader PROPERTIES
+  PREFIX "" OUTPUT_NAME "_reply_reader" SUFFIX ".so"
   C_STANDARD 11 C_STANDARD_REQUIRED ON
   LIBRARY_OUTPUT_DIRECTORY ${SVC_PYTHON_DIR}/svc_client)
 # Never sanitized (SVC_SANITIZE adds its flags to every target of the tree): it is loaded into
 # Debian's Python, which is not, and an ASan-built object there aborts the interpreter ("ASan
 # runtime does not come first"). test_wire checks it against protobuf's parser either way.
-set_target_properties(svc_infos_reader PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS "")
-add_dependencies(svc_client_python svc_infos_reader)
-install(TARGETS svc_infos_reader
+set_target_properties(svc_reply_reader PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS "")
+add_dependencies(svc_client_python svc_reply_reader)
+install(TARGETS svc_reply_reader
   LIBRARY DESTINATION ${SVC_PYTHON_INSTALL_DIR}/svc_client
   COMPONENT python)

@@ -15,7 +15,7 @@ from ._proto import pb
 from .batch import DecodedBatch
 from .errors import InvalidArgumentError, ProtocolError, SvcError, UnimplementedError
 from .transport import Connection, PendingCall
-from .wire import encode_step
+from .wire import StepEncoder
 
 __all__ = ["RemoteHandle", "HandleOwner", "AUTORESET_MODES", "random_seed", "seed_or_random"]
 
@@ -56,6 +56,7 @@ class RemoteHandle:
         if made.spec.observation_dtype not in (pb.DTYPE_UINT8, pb.DTYPE_UNSPECIFIED):
             raise ProtocolError(f"unsupported observation dtype {made.spec.observation_dtype}")
         self.num_copies: int = made.spec.num_copies or num_copies
+        self._encode_step = StepEncoder(self.handle, self.num_copies)
         self.closed = False
 
     def reset(self, seed: Optional[int] = None, copies: Optional[Iterable[int]] = None,
@@ -120,9 +121,8 @@ class RemoteHandle:
                     f"actions must be in 0..{max(self.spec.num_actions, 1) - 1}, got {actions}",
                     field="actions")
         data = actions.astype(np.uint8, copy=False).tobytes()
-        handle = self.handle
-        return self.connection.send(lambda request_id: encode_step(request_id, handle, data),
-                                    "step")
+        encode = self._encode_step
+        return self.connection.send(lambda request_id: encode(request_id, data), "step")
 
     def receive_step(self, pending: PendingCall) -> DecodedBatch:
         """The second half of step(): waits for the reply to send_step()."""

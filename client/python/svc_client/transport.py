@@ -37,6 +37,7 @@ from .errors import (FailedPreconditionError, ProtocolError, ProtocolVersionErro
 __all__ = ["Connection", "PendingCall", "DEFAULT_ADDRESS", "CLIENT_NAME"]
 
 DEFAULT_ADDRESS = "tcp://127.0.0.1:5555"
+_NOBLOCK = int(zmq.NOBLOCK)  # a plain int: pyzmq's enum member costs a conversion a call
 CLIENT_NAME = "svc_client-python 0.1.0"
 
 
@@ -79,6 +80,7 @@ class Connection:
         self.routing_id: bytes = b"py-" + os.urandom(12).hex().encode()
         self._context = context or zmq.Context.instance()
         self._socket: Optional[zmq.Socket] = None
+        self._receive_timeout = -1  # the socket's ZMQ_RCVTIMEO (ms), set only when it changes
         self._ids = itertools.count(1)
         self._said_hello = False
         self._closed = False
@@ -110,6 +112,7 @@ class Connection:
                 self.curve.apply(sock)
             sock.connect(self.address)
             self._socket = sock
+            self._receive_timeout = -1  # ZeroMQ's default: ZMQ_RCVTIMEO not set yet
             self._said_hello = False
         return self._socket
 
@@ -189,15 +192,17 @@ class Connection:
 
     def receive(self, pending: "PendingCall") -> Any:
         """The answer to ``pending`` as its protobuf message (e.g. a pb.MakeResponse)."""
-        frame, head = self._receive_frame(pending)
+        frame, _, _ = self._receive_frame(pending)
         return self._parse(frame, pending.expect)
 
     def receive_batch(self, pending: "PendingCall",
                       shape: Sequence[int]) -> Tuple[DecodedBatch, bool]:
         """The answer to a reset or step as arrays (observations of one copy's ``shape``,
         views of the received frame), and ResetResponse.seeds_applied."""
-        frame, (_, which, offset, length) = self._receive_frame(pending)
         expected = wire.RESPONSE_STEP if pending.expect == "step" else wire.RESPONSE_RESET
+        frame, (_, which, offset, length), read = self._receive_frame(pending, shape, expected)
+        if read is not None:  # the compiled reader read it all
+            return read
         if which == expected:
             try:
                 fields, seeds_applied = wire.read_batch_payload(frame, offset, length, shape)
@@ -229,15 +234,19 @@ class Connection:
             data = request.SerializeToString()
         while True:  # a DEALER with a connect()ed endpoint queues; this only waits on HWM
             try:
-                sock.send(data, zmq.NOBLOCK)
+                sock.send(data, _NOBLOCK)
                 break
             except zmq.Again:
                 self._wait(sock, zmq.POLLOUT, deadline, expect)
         self._in_flight = PendingCall(request_id, expect, deadline, budget)
         return self._in_flight
 
-    def _receive_frame(self, pending: "PendingCall") -> Tuple[Any, Tuple[int, int, int, int]]:
-        """The frame answering ``pending`` (stale answers to given-up requests dropped)."""
+    def _receive_frame(self, pending: "PendingCall", shape: Optional[Sequence[int]] = None,
+                       expected: int = 0) -> Tuple[Any, wire.Head,
+                                                   Optional[Tuple[DecodedBatch, bool]]]:
+        """The frame answering ``pending`` (stale answers to given-up requests dropped), its
+        head and, for a batch reply (``shape``, ``expected`` given) the compiled reader
+        read whole, its batch and seeds_applied (else None)."""
         if pending is not self._in_flight:
             raise SvcError(f"no {pending.expect} is waiting for its reply",
                            code="FAILED_PRECONDITION")
@@ -246,17 +255,24 @@ class Connection:
         sock = self._open()
         while True:
             frame = self._recv(sock, pending)
-            try:
-                # A REQ-style empty delimiter may precede the message: the body is last.
-                head = wire.read_head(frame.buffer)
-            except wire.WireFormatError:
-                head = self._head_by_protobuf(frame)
+            read = None
+            reader = wire.reply_reader
+            if shape is not None and reader is not None:
+                read = reader(frame, shape, expected)  # head and batch in one call
+            if read is not None:
+                head, batch = read
+            else:
+                batch = None
+                try:
+                    head = wire.read_head(frame.buffer)
+                except wire.WireFormatError:
+                    head = self._head_by_protobuf(frame)
             request_id, which = head[0], head[1]
             if request_id != pending.request_id and not (
                     request_id == 0 and which == wire.RESPONSE_ERROR):
                 self.stale_replies += 1  # the late answer to a request we gave up on
                 continue
-            return frame, head
+            return frame, head, batch
 
     def _head_by_protobuf(self, frame: Any) -> Tuple[int, int, int, int]:
         response = self._parse_response(frame)
@@ -292,9 +308,15 @@ class Connection:
         the observations are handed out as views of it."""
         remaining = pending.deadline - time.monotonic()
         if remaining > 0:
-            sock.setsockopt(zmq.RCVTIMEO, max(1, int(remaining * 1000)))
+            timeout = max(1, int(remaining * 1000))
+            if timeout != self._receive_timeout:  # most calls wait as long as the last one
+                sock.setsockopt(zmq.RCVTIMEO, timeout)
+                self._receive_timeout = timeout
             try:
-                return sock.recv_multipart(copy=False)[-1]
+                frame = sock.recv(copy=False)
+                while frame.more:  # the rest of a message is there once its first frame is
+                    frame = sock.recv(copy=False)
+                return frame
             except zmq.Again:
                 pass
         self._give_up(pending.expect)

@@ -8,6 +8,7 @@ to protobuf) what it does not read, never read it wrong.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import unittest
 
@@ -17,8 +18,9 @@ from svc_client import INFO_KEYS, METRICS
 from svc_client._proto import pb
 from svc_client.batch import decode_batch
 from svc_client import wire
-from svc_client.wire import (RESPONSE_RESET, RESPONSE_STEP, WireFormatError, decode_varints,
-                             encode_step, read_batch_payload, read_head)
+from svc_client.wire import (RESPONSE_ERROR, RESPONSE_RESET, RESPONSE_STEP, StepEncoder,
+                             WireFormatError, decode_varints, encode_step, read_batch_payload,
+                             read_head, read_reply)
 
 SHAPE = (2, 3, 3)
 RNG = np.random.default_rng(7)
@@ -54,14 +56,20 @@ def batch(count: int, finals: int = 0, big: bool = True) -> pb.Batch:
     return out
 
 
-def fast(response: pb.Response) -> tuple:
-    data = bytearray(response.SerializeToString())  # writable, as a received frame is
-    request_id, which, offset, length = read_head(memoryview(data))
-    fields, seeds_applied = read_batch_payload(data, offset, length, SHAPE)
-    return request_id, which, fields, seeds_applied
-
-
 class FastReaderTest(unittest.TestCase):
+    """The Python walk over the reply (read_head, read_batch_payload), its metrics read by
+    the compiled Infos reader where it is built; subclasses take the other paths."""
+
+    def read_frame(self, data: bytearray) -> tuple:
+        """(request_id, payload field number, DecodedBatch's fields, seeds_applied)."""
+        request_id, which, offset, length = read_head(memoryview(data))
+        fields, seeds_applied = read_batch_payload(data, offset, length, SHAPE)
+        return request_id, which, fields, seeds_applied
+
+    def fast(self, response: pb.Response) -> tuple:
+        data = bytearray(response.SerializeToString())  # writable, as a received frame is
+        return self.read_frame(data)
+
     def assert_same(self, got: dict, message: pb.Batch) -> None:
         want = decode_batch(message, SHAPE)
         for name in ("observations", "rewards", "terminated", "truncated", "final_copies",
@@ -80,7 +88,7 @@ class FastReaderTest(unittest.TestCase):
             with self.subTest(count=count, finals=finals):
                 message = batch(count, finals)
                 reply = pb.Response(request_id=2**40 + 3, step=pb.StepResponse(batch=message))
-                request_id, which, fields, seeds_applied = fast(reply)
+                request_id, which, fields, seeds_applied = self.fast(reply)
                 self.assertEqual((request_id, which, seeds_applied),
                                  (2**40 + 3, RESPONSE_STEP, False))
                 self.assert_same(fields, message)
@@ -90,7 +98,7 @@ class FastReaderTest(unittest.TestCase):
         for applied in (False, True):
             reply = pb.Response(request_id=9, reset=pb.ResetResponse(batch=message,
                                                                      seeds_applied=applied))
-            _, which, fields, seeds_applied = fast(reply)
+            _, which, fields, seeds_applied = self.fast(reply)
             self.assertEqual((which, seeds_applied), (RESPONSE_RESET, applied))
             self.assert_same(fields, message)
 
@@ -98,8 +106,7 @@ class FastReaderTest(unittest.TestCase):
         message = batch(3)
         data = bytearray(pb.Response(request_id=1, step=pb.StepResponse(batch=message))
                          .SerializeToString())
-        _, _, offset, length = read_head(memoryview(data))
-        fields, _ = read_batch_payload(data, offset, length, SHAPE)
+        _, _, fields, _ = self.read_frame(data)
         obs = fields["observations"]
         self.assertEqual(obs.shape, (3, *SHAPE))
         self.assertTrue(obs.flags.writeable)
@@ -112,7 +119,7 @@ class FastReaderTest(unittest.TestCase):
 
     def test_missing_fields_read_as_protobuf_defaults(self) -> None:
         message = pb.Batch(num_copies=3, observations=bytes(54))  # no rewards, flags, infos
-        _, _, fields, _ = fast(pb.Response(request_id=1, step=pb.StepResponse(batch=message)))
+        _, _, fields, _ = self.fast(pb.Response(request_id=1, step=pb.StepResponse(batch=message)))
         self.assert_same(fields, message)
         np.testing.assert_array_equal(fields["rewards"], np.zeros(3, np.float32))
 
@@ -124,7 +131,7 @@ class FastReaderTest(unittest.TestCase):
         message.infos.cleaned.append(2**20)
         del message.infos.coverage[1:]
         message.infos.ClearField("heavy_entries")
-        _, _, fields, _ = fast(pb.Response(request_id=1, step=pb.StepResponse(batch=message)))
+        _, _, fields, _ = self.fast(pb.Response(request_id=1, step=pb.StepResponse(batch=message)))
         self.assert_same(fields, message)
 
     def test_what_it_does_not_read_is_refused_not_misread(self) -> None:
@@ -173,10 +180,80 @@ class FastReaderTest(unittest.TestCase):
 
     def test_encode_step_is_what_protobuf_writes(self) -> None:
         for request_id, handle, actions in ((1, 1, b"\x00"), (2**33, 2**50, bytes(range(5)) * 60),
-                                            (7, 300, b"")):
+                                            (7, 300, b""), (200, 0, b"\x01\x02"),
+                                            (2**14, 5, bytes(200))):
             want = pb.Request(request_id=request_id,
                               step=pb.StepRequest(handle=handle, actions=actions))
             self.assertEqual(encode_step(request_id, handle, actions), want.SerializeToString())
+            encoder = StepEncoder(handle, len(actions))
+            self.assertEqual(encoder(request_id, actions), want.SerializeToString())
+            other = actions + b"\x03"  # not the handle's count: still what protobuf writes
+            self.assertEqual(encoder(request_id, other), pb.Request(
+                request_id=request_id, step=pb.StepRequest(handle=handle, actions=other))
+                .SerializeToString())
+
+
+class CompiledReplyReaderTest(FastReaderTest):
+    """The same checks through the compiled reply reader (_reply_reader.so), which reads a
+    whole reply in one call: what the client takes for every reply the server writes."""
+
+    def setUp(self) -> None:
+        if wire.reply_reader is None:
+            self.skipTest("no compiled reader")
+
+    def read_frame(self, data: bytearray) -> tuple:
+        head, read = read_reply(data, SHAPE, head_payload(data))
+        self.assertEqual(head, read_head(memoryview(data)), "the head as read_head reads it")
+        self.assertIsNotNone(read, "a reply as the server writes it is read whole")
+        batch, seeds_applied = read
+        fields = {f.name: getattr(batch, f.name) for f in dataclasses.fields(batch)}
+        return head[0], head[1], fields, seeds_applied
+
+    def test_what_it_does_not_read_is_refused_not_misread(self) -> None:
+        # The head is read and the batch left to the Python path (which refuses it too,
+        # FastReaderTest), for each shape the server never writes.
+        twice = pb.Infos(cleaned=[1, 2]).SerializeToString() * 2  # a metric sent twice
+        message = pb.Batch(num_copies=2, observations=bytes(36))
+        infos_tag = pb.Batch.DESCRIPTOR.fields_by_name["infos"].number << 3 | 2
+        raw = message.SerializeToString() + bytes([infos_tag, len(twice)]) + twice
+        unpacked = bytes([0x08, 2, 0x12, 36]) + bytes(36) + bytes([0x20, 1, 0x20, 0])
+        short = pb.Batch(num_copies=3, observations=bytes(36)).SerializeToString()
+        for name, batch_bytes in (("a metric twice", raw), ("unpacked flags", unpacked),
+                                  ("observations of 2 copies for 3", short)):
+            with self.subTest(name):
+                step = bytes([0x0A, len(batch_bytes)]) + batch_bytes  # StepResponse.batch
+                frame = bytearray([0x08, 5, 0x6A, len(step)]) + step
+                head, read = read_reply(frame, SHAPE, RESPONSE_STEP)
+                self.assertEqual(head, read_head(memoryview(frame)))
+                self.assertIsNone(read)
+        # Cut short: not even the head.
+        cut = bytearray(pb.Response(request_id=1, step=pb.StepResponse(batch=batch(2)))
+                        .SerializeToString())[:-3]
+        self.assertIsNone(read_reply(cut, SHAPE, RESPONSE_STEP))
+        with self.assertRaises(WireFormatError):
+            read_head(memoryview(cut))
+
+    def test_an_error_reply_is_left_to_protobuf(self) -> None:
+        data = bytearray(pb.Response(request_id=4, error=pb.Error(message="no"))
+                         .SerializeToString())
+        head, read = read_reply(data, SHAPE, RESPONSE_STEP)
+        self.assertEqual(head[:2], (4, RESPONSE_ERROR))
+        self.assertIsNone(read)
+
+    def test_each_reply_has_arrays_of_its_own(self) -> None:
+        arrays = []
+        for _ in range(2):
+            message = batch(8, finals=2)
+            fields = self.fast(pb.Response(request_id=1, step=pb.StepResponse(batch=message)))[2]
+            arrays.append([fields["rewards"], fields["terminated"], fields["final_copies"],
+                           *fields["infos"].values(), *fields["final_infos"].values()])
+        for first in arrays[0]:
+            for second in arrays[1]:
+                self.assertFalse(np.shares_memory(first, second))
+
+
+def head_payload(data: bytearray) -> int:
+    return read_head(memoryview(data))[1]
 
 
 class NumpyInfosReaderTest(FastReaderTest):
