@@ -31,6 +31,18 @@ static uint64_t read_varint(const uint8_t** pos, const uint8_t* end, int* ok) {
   return 0;
 }
 
+/* Bytes widened to uint32 (at most count of them); 1 when every one was below 0x80, that is,
+ * a varint of one byte: then out holds the values. A loop the compiler vectorises: most
+ * metrics of most copies are one byte, and this is the whole decode for them. */
+static int widen_one_byte_varints(const uint8_t* in, size_t size, uint32_t* out) {
+  uint8_t high = 0;
+  for (size_t i = 0; i < size; ++i) {
+    out[i] = in[i];
+    high |= in[i];
+  }
+  return high < 0x80;
+}
+
 /* One field of a message: its number, wire type and value (a varint's) or bytes (the others'). */
 struct field {
   uint64_t number;
@@ -103,22 +115,32 @@ static int read_infos(const uint8_t* buf, size_t length, size_t count, const uin
     }
     if (row >= n_ints) return 0;
     uint32_t* out = ints + row * count;
+    if (f.size <= count && widen_one_byte_varints(f.data, f.size, out)) {
+      int_filled[row] = f.size;
+      continue;
+    }
     const uint8_t* at = f.data;
     const uint8_t* field_end = f.data + f.size;
     size_t i = 0;
     int ok = 1;
-    while (at < field_end) {
-      uint32_t value;
-      if (*at < 0x80) { /* most metrics of most copies: one byte */
-        value = *at++;
+    for (; i < count && at < field_end; ++i) {
+      uint32_t value = *at;
+      if (value < 0x80) { /* one byte */
+        ++at;
+      } else if (field_end - at >= 2 && at[1] < 0x80) { /* two: steps, dirt, up to 16383 */
+        value = (value & 0x7F) | (uint32_t)at[1] << 7;
+        at += 2;
       } else {
         value = (uint32_t)read_varint(&at, field_end, &ok); /* protobuf keeps the low 32 */
         if (!ok) return 0;
       }
-      if (i < count) out[i] = value;
-      ++i;
+      out[i] = value;
     }
-    int_filled[row] = i < count ? i : count;
+    while (at < field_end) { /* entries past count: dropped, but they must be varints */
+      read_varint(&at, field_end, &ok);
+      if (!ok) return 0;
+    }
+    int_filled[row] = i;
   }
   for (size_t row = 0; row < n_ints; ++row)
     memset(ints + row * count + int_filled[row], 0, (count - int_filled[row]) * 4);
@@ -198,6 +220,17 @@ struct segment {
 
 /* Packed varints as flags (any value but 0 is true), count of them; the rest false. */
 static int read_flags(struct segment s, size_t count, uint8_t* out) {
+  if (s.size <= count) { /* one byte a flag, the server's: a loop the compiler vectorises */
+    uint8_t high = 0;
+    for (size_t i = 0; i < s.size; ++i) {
+      out[i] = s.data[i] != 0;
+      high |= s.data[i];
+    }
+    if (high < 0x80) {
+      memset(out + s.size, 0, count - s.size);
+      return 1;
+    }
+  }
   const uint8_t* at = s.data;
   const uint8_t* end = s.data + s.size;
   size_t i = 0;

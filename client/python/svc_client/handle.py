@@ -27,6 +27,9 @@ AUTORESET_MODES = {
 }
 
 
+_UINT8 = np.dtype(np.uint8)  # a dtype, not numpy's type: no conversion at each comparison
+
+
 def random_seed() -> int:
     """A fresh 63-bit seed, for ``seed=None`` (Gymnasium: "seeded from entropy")."""
     return secrets.randbits(63)
@@ -112,7 +115,7 @@ class RemoteHandle:
             raise InvalidArgumentError(
                 f"expected {self.num_copies} actions, got an array of shape {actions.shape}",
                 field="actions")
-        if actions.dtype != np.uint8:
+        if actions.dtype != _UINT8:
             if not np.issubdtype(actions.dtype, np.integer):
                 if not np.all(np.mod(actions, 1) == 0):
                     raise InvalidArgumentError("actions must be integers", field="actions")
@@ -120,7 +123,8 @@ class RemoteHandle:
                 raise InvalidArgumentError(
                     f"actions must be in 0..{max(self.spec.num_actions, 1) - 1}, got {actions}",
                     field="actions")
-        data = actions.astype(np.uint8, copy=False).tobytes()
+            actions = actions.astype(_UINT8)
+        data = actions.tobytes()
         encode = self._encode_step
         return self.connection.send(lambda request_id: encode(request_id, data), "step")
 

@@ -21,6 +21,7 @@ from .errors import InvalidArgumentError, ResetNeeded
 from .handle import AUTORESET_MODES, HandleOwner, RemoteHandle
 from .spaces import HAVE_GYMNASIUM, make_box, make_discrete, make_multi_discrete
 from .transport import DEFAULT_ADDRESS, Connection
+from .wire import take
 
 if HAVE_GYMNASIUM:  # pragma: no cover - gymnasium is not in Debian 12
     import gymnasium.vector
@@ -43,16 +44,22 @@ def _mode_name(mode: Any) -> str:
     return name.lower()
 
 
+# Gymnasium's vector info layout, key by key: "cleaned", "_cleaned", "dirt_left", ...
+_INFO_AND_MASK_KEYS = tuple(k for key in INFO_KEYS for k in (key, "_" + key))
+_infos_in_order = take(INFO_KEYS)
+_mask_rows = take(range(len(INFO_KEYS)))  # by index, not by iterating: see wire.take
+_BOOL = np.dtype(bool)
+
+
 def _with_masks(arrays: Dict[str, np.ndarray], mask: np.ndarray) -> Dict[str, Any]:
     """Gymnasium's vector info layout: each key's array and a ``_key`` bool mask (rows of
     one array: one allocation, and still a mask of its own per key)."""
-    masks = np.empty((len(INFO_KEYS), mask.shape[0]), dtype=bool)
+    masks = np.empty((len(INFO_KEYS), mask.shape[0]), dtype=_BOOL)
     masks[:] = mask
-    out: Dict[str, Any] = {}
-    for i, key in enumerate(INFO_KEYS):
-        out[key] = arrays[key]
-        out["_" + key] = masks[i]
-    return out
+    values: list = [None] * len(_INFO_AND_MASK_KEYS)
+    values[0::2] = _infos_in_order(arrays)
+    values[1::2] = _mask_rows(masks)
+    return dict(zip(_INFO_AND_MASK_KEYS, values))
 
 
 class SvcVectorEnv(HandleOwner, _VectorBase):  # type: ignore[misc, valid-type]

@@ -27,7 +27,7 @@ import math
 import operator
 import os
 import sys
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -263,6 +263,16 @@ class _ShapeLayout:
         self.no_final_observations = np.empty((0, *shape), dtype=np.uint8)
 
 
+def take(keys: Iterable[Any]) -> Callable[[Any], Tuple[Any, ...]]:
+    """operator.itemgetter(*keys), a tuple whatever the number of keys. Rows of a 2-d array
+    taken by index this way cost less than iterating it, which ends in an IndexError that
+    numpy formats a message for."""
+    keys = tuple(keys)
+    if len(keys) == 1:
+        return lambda items: (items[keys[0]],)
+    return operator.itemgetter(*keys) if keys else lambda items: ()
+
+
 def _reply_reader(read: Any) -> Optional[ReplyReader]:
     """svc_read_reply as read_reply(frame, shape, expected): a whole reset or step reply in
     one call, the Python around it a few numpy constructors (no loop over fields)."""
@@ -286,11 +296,16 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
     numbers_ref, out_ref = ctypes.byref(numbers), ctypes.byref(out)
     layouts: Dict[Tuple[int, ...], _ShapeLayout] = {}
     byref, from_buffer = ctypes.byref, ctypes.c_char.from_buffer
-    empty, ndarray, uint8 = np.empty, np.ndarray, np.uint8
+    empty, ndarray = np.empty, np.ndarray
+    # dtype objects, not numpy's scalar types: a type costs ndarray() a conversion a call.
+    uint8, uint32, float32, float64 = (np.dtype(t) for t in (np.uint8, np.uint32, np.float32,
+                                                             np.float64))
+    bool_, int64 = np.dtype(np.bool_), np.dtype(np.int64)
     n_ints, n_doubles = len(_INT_METRICS), len(_DOUBLE_METRICS)
     # The metric rows come ints first, then doubles; the dict is in METRICS' order.
     row_names = [name for _, name in _INT_METRICS] + [name for _, name in _DOUBLE_METRICS]
-    in_order = operator.itemgetter(*(row_names.index(name) for name in _METRIC_NAMES))
+    in_order = take(row_names.index(name) for name in _METRIC_NAMES)
+    int_rows, double_rows = take(range(n_ints)), take(range(n_doubles))
     names = _METRIC_NAMES
 
     def read_reply(frame: Any, shape: Tuple[int, ...], expected: int) -> Optional[ReplyRead]:
@@ -319,12 +334,13 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
         head = (request_id, which, payload_at, payload_size)
         if status != _REPLY_READ:
             return head, None
-        rows = (*ndarray((n_ints, n), np.uint32, block, ints_at),
-                *ndarray((n_doubles, n), np.float64, block, doubles_at))
+        rows = (int_rows(ndarray((n_ints, n), uint32, block, ints_at)) +
+                double_rows(ndarray((n_doubles, n), float64, block, doubles_at)))
         if finals:
-            final_rows = (*ndarray((n_ints, finals), np.uint32, block, final_ints_at),
-                          *ndarray((n_doubles, finals), np.float64, block, final_doubles_at))
-            final_copies = ndarray(finals, np.int64, block, final_copies_at)
+            final_rows = (int_rows(ndarray((n_ints, finals), uint32, block, final_ints_at)) +
+                          double_rows(ndarray((n_doubles, finals), float64, block,
+                                              final_doubles_at)))
+            final_copies = ndarray(finals, int64, block, final_copies_at)
             final_observations = ndarray((finals, *shape), uint8, frame, final_observations_at)
             final_infos = dict(zip(names, in_order(final_rows)))
         else:
@@ -332,9 +348,9 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
             final_observations = layout.no_final_observations
             final_infos = dict(_NO_INFOS)
         batch = DecodedBatch(ndarray((n, *shape), uint8, frame, observations_at),
-                             ndarray(n, np.float32, block, rewards_at),
-                             ndarray(n, np.bool_, block, terminated_at),
-                             ndarray(n, np.bool_, block, truncated_at),
+                             ndarray(n, float32, block, rewards_at),
+                             ndarray(n, bool_, block, terminated_at),
+                             ndarray(n, bool_, block, truncated_at),
                              dict(zip(names, in_order(rows))), final_copies,
                              final_observations, final_infos)
         return head, (batch, bool(seeds_applied))
