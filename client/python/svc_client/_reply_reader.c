@@ -256,11 +256,18 @@ static size_t count_varints(struct segment s) {
  * head into out (request id, payload), and when the payload is the one expected, its Batch:
  * observations and final observations as offsets into the frame (observation_size bytes a
  * copy), everything else decoded into block (capacity bytes, 8-byte aligned), laid out as
- * out's *_AT entries say. Returns one of REPLY_*. */
-int svc_read_reply(const uint8_t* frame, size_t length, uint32_t expected, size_t observation_size,
-                   const struct svc_reply_fields* numbers, uint8_t* block, size_t capacity,
+ * out's *_AT entries say. Returns one of REPLY_*.
+ *
+ * The sizes are ints, not size_t: svc_client.wire calls this without ctypes' argtypes, whose
+ * conversions cost more than the rest of the call, and ctypes passes a Python int as a C int
+ * (wire checks that each fits). */
+int svc_read_reply(const uint8_t* frame, int frame_size, int expected, int observation_bytes,
+                   const struct svc_reply_fields* numbers, uint8_t* block, int block_size,
                    uint64_t* out) {
   memset(out, 0, OUT_COUNT * sizeof *out);
+  if (frame_size < 0 || block_size < 0 || expected < 0) return REPLY_DECLINED;
+  size_t length = (size_t)frame_size, capacity = (size_t)block_size;
+  size_t observation_size = observation_bytes > 0 ? (size_t)observation_bytes : 0;
   const uint8_t* pos = frame;
   const uint8_t* end = frame + length;
   struct segment payload = {frame, 0};
@@ -277,7 +284,7 @@ int svc_read_reply(const uint8_t* frame, size_t length, uint32_t expected, size_
   }
   out[OUT_PAYLOAD_AT] = (uint64_t)(payload.data - frame);
   out[OUT_PAYLOAD_SIZE] = payload.size;
-  if (out[OUT_PAYLOAD] != expected || observation_size == 0) return REPLY_HEAD;
+  if (out[OUT_PAYLOAD] != (uint64_t)expected || observation_size == 0) return REPLY_HEAD;
 
   struct segment batch = {payload.data, 0}; /* an empty Batch is sent as nothing */
   int have_batch = 0;

@@ -48,14 +48,13 @@ def _mode_name(mode: Any) -> str:
 _INFO_AND_MASK_KEYS = tuple(k for key in INFO_KEYS for k in (key, "_" + key))
 _infos_in_order = take(INFO_KEYS)
 _mask_rows = take(range(len(INFO_KEYS)))  # by index, not by iterating: see wire.take
-_BOOL = np.dtype(bool)
 
 
-def _with_masks(arrays: Dict[str, np.ndarray], mask: np.ndarray) -> Dict[str, Any]:
-    """Gymnasium's vector info layout: each key's array and a ``_key`` bool mask (rows of
-    one array: one allocation, and still a mask of its own per key)."""
-    masks = np.empty((len(INFO_KEYS), mask.shape[0]), dtype=_BOOL)
-    masks[:] = mask
+def _with_masks(arrays: Dict[str, np.ndarray], all_masks: np.ndarray) -> Dict[str, Any]:
+    """Gymnasium's vector info layout: each key's array and a ``_key`` bool mask, from
+    ``all_masks`` (one row a key): rows of a copy of it, one allocation and one numpy call,
+    and still a mask of its own per key."""
+    masks = all_masks.copy()
     values: list = [None] * len(_INFO_AND_MASK_KEYS)
     values[0::2] = _infos_in_order(arrays)
     values[1::2] = _mask_rows(masks)
@@ -106,7 +105,7 @@ class SvcVectorEnv(HandleOwner, _VectorBase):  # type: ignore[misc, valid-type]
         self.action_space = make_multi_discrete([int(spec.num_actions)] * num_envs)
         self.observation_space = make_box(int(spec.observation_low), int(spec.observation_high),
                                           (num_envs, *shape), np.uint8)
-        self._all = np.ones(num_envs, dtype=bool)
+        self._all = np.ones((len(INFO_KEYS), num_envs), dtype=bool)  # every key, every copy
         self._needs_reset = True
         #: Gymnasium's VectorEnv attribute: True after close().
         self.closed = False

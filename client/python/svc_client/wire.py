@@ -204,6 +204,7 @@ _MAX_FIELD = 64  # SVC_MAX_FIELD of _reply_reader.c
 _REPLY_DECLINED, _REPLY_READ, _REPLY_HEAD, _REPLY_BLOCK_TOO_SMALL = -1, 0, 1, 2
 _OUT_BLOCK_SIZE = 9
 _OUT_COUNT = 18
+_C_INT_MAX = 2**31 - 1
 
 
 class _ReplyFields(ctypes.Structure):
@@ -278,9 +279,10 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
     one call, the Python around it a few numpy constructors (no loop over fields)."""
     if max(_METRIC_FIELDS) >= _MAX_FIELD or len(_METRIC_FIELDS) > _MAX_FIELD:
         return None
+    # No argtypes: their conversions cost more than the rest of the call. Pointers go as
+    # byref()s, sizes as Python ints, which ctypes passes as C ints (svc_read_reply's
+    # parameters are ints; each is checked to fit below).
     read.restype = ctypes.c_int
-    read.argtypes = [ctypes.c_void_p, ctypes.c_size_t, ctypes.c_uint32, ctypes.c_size_t,
-                     ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p]
     numbers = _ReplyFields(
         response_request_id=_RESPONSE_ID, payload_batch=_PAYLOAD_BATCH,
         reset_seeds_applied=_RESET_SEEDS_APPLIED, num_copies=_NUM_COPIES,
@@ -312,6 +314,9 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
         layout = layouts.get(shape)
         if layout is None:
             layout = layouts[shape] = _ShapeLayout(shape)
+        length = len(frame)
+        if length > _C_INT_MAX or layout.size > _C_INT_MAX or expected > _C_INT_MAX:
+            return None  # ctypes would pass it cut to a C int: the Python path reads it
         try:
             data = byref(from_buffer(frame))
         except (TypeError, ValueError):  # read-only or empty: the Python path reads it
@@ -320,17 +325,20 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
             # One block for all of a reply's decoded arrays: one allocation, and every
             # array handed out is a view of a block of its own reply (never overwritten).
             capacity = layout.capacity
+            if capacity > _C_INT_MAX:
+                return None
             block = empty(capacity or 1, uint8)
-            status = read(data, len(frame), expected, layout.size, numbers_ref,
+            status = read(data, length, expected, layout.size, numbers_ref,
                           byref(from_buffer(block)), capacity, out_ref)
             if status != _REPLY_BLOCK_TOO_SMALL:
                 break
             layout.capacity = out[_OUT_BLOCK_SIZE]
         if status == _REPLY_DECLINED:
             return None
+        # A slice: one list in one call (unpacking the ctypes array itself costs 4x more).
         (request_id, which, payload_at, payload_size, seeds_applied, n, observations_at,
          finals, final_observations_at, _, doubles_at, final_doubles_at, final_copies_at,
-         ints_at, final_ints_at, rewards_at, terminated_at, truncated_at) = out
+         ints_at, final_ints_at, rewards_at, terminated_at, truncated_at) = out[:]
         head = (request_id, which, payload_at, payload_size)
         if status != _REPLY_READ:
             return head, None
