@@ -375,7 +375,10 @@ def _load_compiled() -> Tuple[Optional[InfosReader], Optional[ReplyReader]]:
     if sys.byteorder != "little" or not os.path.exists(path):  # it copies numbers as they are
         return None, None
     try:
-        library = ctypes.CDLL(path)
+        # PyDLL: called with the GIL held (a few microseconds of C that never calls back
+        # into Python), so the one preallocated out array of read_reply is never written by
+        # two threads at once, and no GIL release and re-acquire is paid on every call.
+        library = ctypes.PyDLL(path)
         read_infos, read_reply = library.svc_read_infos, library.svc_read_reply
     except (OSError, AttributeError):
         return None, None

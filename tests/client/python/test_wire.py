@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import threading
 import unittest
 
 import numpy as np
@@ -250,6 +251,33 @@ class CompiledReplyReaderTest(FastReaderTest):
         for first in arrays[0]:
             for second in arrays[1]:
                 self.assertFalse(np.shares_memory(first, second))
+
+
+    def test_threads_reading_replies_at_once_each_get_their_own(self) -> None:
+        # The reader keeps one out array for the offsets it reports: two threads reading
+        # replies of different sizes at once must each get theirs (Gymnasium users step
+        # envs from several threads).
+        replies = [(bytearray(pb.Response(request_id=1, step=pb.StepResponse(
+            batch=batch(count, finals))).SerializeToString()), batch(count, finals))
+            for count, finals in ((3, 0), (2000, 7))]
+        replies = [(data, read_reply(data, SHAPE, RESPONSE_STEP)[1][0]) for data, _ in replies]
+        failures: list = []
+
+        def read_many(data: bytearray, want: object) -> None:
+            for _ in range(2000):
+                got = read_reply(data, SHAPE, RESPONSE_STEP)[1][0]
+                if not (np.array_equal(got.rewards, want.rewards) and
+                        np.array_equal(got.final_copies, want.final_copies) and
+                        np.array_equal(got.infos["steps"], want.infos["steps"])):
+                    failures.append(len(data))
+                    return
+
+        threads = [threading.Thread(target=read_many, args=reply) for reply in replies]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+        self.assertEqual(failures, [])
 
 
 def head_payload(data: bytearray) -> int:
