@@ -286,7 +286,7 @@ def head_payload(data: bytearray) -> int:
 
 class NumpyInfosReaderTest(FastReaderTest):
     """The same checks with the metrics decoded by numpy, the path taken where the compiled
-    reader (_infos_reader.so) is not built, and for what it declines."""
+    reader (_reply_reader.so) is not built, and for what it declines."""
 
     def setUp(self) -> None:
         self.compiled = wire.infos_reader
@@ -301,7 +301,8 @@ class CompiledInfosReaderTest(unittest.TestCase):
         # CMake builds it beside the package: the client must not quietly fall back to numpy.
         if not os.environ.get("SVC_PYTHON_DIR"):
             self.skipTest("not run from the CMake build (SVC_PYTHON_DIR unset)")
-        self.assertIsNotNone(wire.infos_reader, "svc_client/_infos_reader.so not loaded")
+        self.assertIsNotNone(wire.infos_reader, "svc_client/_reply_reader.so not loaded")
+        self.assertIsNotNone(wire.reply_reader, "svc_read_reply not loaded")
 
     def test_declines_what_the_server_does_not_write(self) -> None:
         if wire.infos_reader is None:
