@@ -15,7 +15,7 @@ from ._proto import pb
 from .batch import DecodedBatch
 from .errors import InvalidArgumentError, ProtocolError, SvcError, UnimplementedError
 from .transport import Connection, PendingCall
-from .wire import encode_step
+from .wire import StepEncoder
 
 __all__ = ["RemoteHandle", "HandleOwner", "AUTORESET_MODES", "random_seed", "seed_or_random"]
 
@@ -25,6 +25,9 @@ AUTORESET_MODES = {
     "same_step": pb.AUTORESET_MODE_SAME_STEP,
     "disabled": pb.AUTORESET_MODE_DISABLED,
 }
+
+
+_UINT8 = np.dtype(np.uint8)  # a dtype, not numpy's type: no conversion at each comparison
 
 
 def random_seed() -> int:
@@ -56,6 +59,7 @@ class RemoteHandle:
         if made.spec.observation_dtype not in (pb.DTYPE_UINT8, pb.DTYPE_UNSPECIFIED):
             raise ProtocolError(f"unsupported observation dtype {made.spec.observation_dtype}")
         self.num_copies: int = made.spec.num_copies or num_copies
+        self._encode_step = StepEncoder(self.handle, self.num_copies)
         self.closed = False
 
     def reset(self, seed: Optional[int] = None, copies: Optional[Iterable[int]] = None,
@@ -111,7 +115,7 @@ class RemoteHandle:
             raise InvalidArgumentError(
                 f"expected {self.num_copies} actions, got an array of shape {actions.shape}",
                 field="actions")
-        if actions.dtype != np.uint8:
+        if actions.dtype != _UINT8:
             if not np.issubdtype(actions.dtype, np.integer):
                 if not np.all(np.mod(actions, 1) == 0):
                     raise InvalidArgumentError("actions must be integers", field="actions")
@@ -119,10 +123,10 @@ class RemoteHandle:
                 raise InvalidArgumentError(
                     f"actions must be in 0..{max(self.spec.num_actions, 1) - 1}, got {actions}",
                     field="actions")
-        data = actions.astype(np.uint8, copy=False).tobytes()
-        handle = self.handle
-        return self.connection.send(lambda request_id: encode_step(request_id, handle, data),
-                                    "step")
+            actions = actions.astype(_UINT8)
+        data = actions.tobytes()
+        encode = self._encode_step
+        return self.connection.send(lambda request_id: encode(request_id, data), "step")
 
     def receive_step(self, pending: PendingCall) -> DecodedBatch:
         """The second half of step(): waits for the reply to send_step()."""

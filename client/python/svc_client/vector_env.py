@@ -21,6 +21,7 @@ from .errors import InvalidArgumentError, ResetNeeded
 from .handle import AUTORESET_MODES, HandleOwner, RemoteHandle
 from .spaces import HAVE_GYMNASIUM, make_box, make_discrete, make_multi_discrete
 from .transport import DEFAULT_ADDRESS, Connection
+from .wire import take
 
 if HAVE_GYMNASIUM:  # pragma: no cover - gymnasium is not in Debian 12
     import gymnasium.vector
@@ -43,16 +44,21 @@ def _mode_name(mode: Any) -> str:
     return name.lower()
 
 
-def _with_masks(arrays: Dict[str, np.ndarray], mask: np.ndarray) -> Dict[str, Any]:
-    """Gymnasium's vector info layout: each key's array and a ``_key`` bool mask (rows of
-    one array: one allocation, and still a mask of its own per key)."""
-    masks = np.empty((len(INFO_KEYS), mask.shape[0]), dtype=bool)
-    masks[:] = mask
-    out: Dict[str, Any] = {}
-    for i, key in enumerate(INFO_KEYS):
-        out[key] = arrays[key]
-        out["_" + key] = masks[i]
-    return out
+# Gymnasium's vector info layout, key by key: "cleaned", "_cleaned", "dirt_left", ...
+_INFO_AND_MASK_KEYS = tuple(k for key in INFO_KEYS for k in (key, "_" + key))
+_infos_in_order = take(INFO_KEYS)
+_mask_rows = take(range(len(INFO_KEYS)))  # by index, not by iterating: see wire.take
+
+
+def _with_masks(arrays: Dict[str, np.ndarray], all_masks: np.ndarray) -> Dict[str, Any]:
+    """Gymnasium's vector info layout: each key's array and a ``_key`` bool mask, from
+    ``all_masks`` (one row a key): rows of a copy of it, one allocation and one numpy call,
+    and still a mask of its own per key."""
+    masks = all_masks.copy()
+    values: list = [None] * len(_INFO_AND_MASK_KEYS)
+    values[0::2] = _infos_in_order(arrays)
+    values[1::2] = _mask_rows(masks)
+    return dict(zip(_INFO_AND_MASK_KEYS, values))
 
 
 class SvcVectorEnv(HandleOwner, _VectorBase):  # type: ignore[misc, valid-type]
@@ -99,7 +105,7 @@ class SvcVectorEnv(HandleOwner, _VectorBase):  # type: ignore[misc, valid-type]
         self.action_space = make_multi_discrete([int(spec.num_actions)] * num_envs)
         self.observation_space = make_box(int(spec.observation_low), int(spec.observation_high),
                                           (num_envs, *shape), np.uint8)
-        self._all = np.ones(num_envs, dtype=bool)
+        self._all = np.ones((len(INFO_KEYS), num_envs), dtype=bool)  # every key, every copy
         self._needs_reset = True
         #: Gymnasium's VectorEnv attribute: True after close().
         self.closed = False
