@@ -82,10 +82,21 @@ def server(binary: Path) -> Iterator[str]:
             process.wait(timeout=10)
 
 
-def moves(copies: int, count: int = 8, seed: int = 1) -> List[np.ndarray]:
-    """Random moves (no STOP, which would measure resets instead of steps), as wire_bench."""
-    rng = np.random.default_rng(seed)
-    return [rng.integers(0, 4, size=copies).astype(np.uint8) for _ in range(count)]
+def moves(copies: int, count: int = 8) -> List[np.ndarray]:
+    """Random moves (no STOP, which would measure resets instead of steps): the very moves
+    client_rate (and wire_bench) makes, from the same generator. Other moves are other work
+    for the server - with 8 vectors repeated, each copy drifts its own way into walls, and a
+    wall ends the episode - so only the same moves compare the clients: numpy's generator's
+    moves cost the server ~17 % more time a request than these (2026-12-17)."""
+    state = 1
+    out = []
+    for _ in range(count):
+        row = np.empty(copies, dtype=np.uint8)
+        for i in range(copies):
+            state = (state * 1664525 + 1013904223) & 0xFFFFFFFF
+            row[i] = (state >> 16) % 4
+        out.append(row)
+    return out
 
 
 def window(step: Callable[[int], Any], seconds: float, copies: int) -> Tuple[float, float]:

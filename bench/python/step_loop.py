@@ -15,8 +15,7 @@ from __future__ import annotations
 
 import argparse
 
-import numpy as np
-
+from client_bench import moves  # the moves bench/wire/step_loop makes
 from svc_client import SvcVectorEnv
 
 
@@ -44,8 +43,7 @@ def main() -> int:
             raise wire.WireFormatError("protobuf's parser asked for")
         wire.read_batch_payload = refuse
     # Moves only and the world's default configuration, as bench/wire/step_loop.
-    rng = np.random.default_rng(1)
-    actions = [rng.integers(0, 4, size=args.copies).astype(np.uint8) for _ in range(8)]
+    actions = moves(args.copies)
     with SvcVectorEnv(args.endpoint, args.copies, seed=100, collision="bump") as envs:
         envs.reset()
         for i in range(args.steps):
