@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "moves.h"
 #include "svc/client/client.h"
 
 namespace {
@@ -38,13 +39,8 @@ int main(int argc, char** argv) {
                                     // wire_bench and client_bench.py
   const std::uint64_t handle = client.make(config, copies, 100).handle;
   client.reset(handle);
-  // Moves only, as wire_bench: STOP would end most episodes at once and measure resets.
-  std::vector<std::vector<std::uint8_t>> actions(8, std::vector<std::uint8_t>(copies));
-  std::uint32_t state = 1;
-  for (auto& a : actions) {
-    for (auto& x : a) x = std::uint8_t(((state = state * 1664525u + 1013904223u) >> 16) % 4);
-  }
-  svc::Batch batch;  // reused, as a training loop does
+  const auto actions = svc::bench::move_cycle(copies);  // client_bench.py's moves too
+  svc::Batch batch;                                     // reused, as a training loop does
   long k = 0;
   std::printf("ready\n");
   std::fflush(stdout);

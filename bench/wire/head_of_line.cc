@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "moves.h"
 #include "svc/client/client.h"
 
 namespace svc::bench {
@@ -162,11 +163,7 @@ HeadOfLine measure_head_of_line(const std::string& endpoint, const HeadOfLineWor
   bump.set_collision(v1::COLLISION_BUMP);
   const auto h = heavy.make(bump, kCopies, 7).handle;
   heavy.reset(h);
-  std::vector<std::vector<std::uint8_t>> actions(8, std::vector<std::uint8_t>(kCopies));
-  std::uint32_t state = 5;
-  for (auto& a : actions) {
-    for (auto& x : a) x = std::uint8_t(((state = state * 1664525u + 1013904223u) >> 16) % 4);
-  }
+  const auto actions = svc::bench::move_cycle(kCopies, 5);
   Batch batch;
   int k = 0;
   for (int i = 0; i < 10; ++i) heavy.step(h, actions[k++ & 7], batch);

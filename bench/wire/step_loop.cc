@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "moves.h"
 #include "svc/client/client.h"
 
 int main(int argc, char** argv) {
@@ -21,11 +22,7 @@ int main(int argc, char** argv) {
   config.set_collision(svc::v1::COLLISION_BUMP);  // long episodes: steps, not resets
   const std::uint64_t handle = client.make(config, copies, 100).handle;
   client.reset(handle);
-  std::vector<std::vector<std::uint8_t>> actions(8, std::vector<std::uint8_t>(copies));
-  std::uint32_t state = 1;
-  for (auto& a : actions) {
-    for (auto& x : a) x = std::uint8_t(((state = state * 1664525u + 1013904223u) >> 16) % 4);
-  }
+  const auto actions = svc::bench::move_cycle(copies);
   svc::Batch batch;  // reused, as a training loop does
   for (long i = 0; i < steps; ++i) client.step(handle, actions[i & 7], batch);
   std::printf("%ld steps of %d copies\n", steps, copies);

@@ -27,6 +27,7 @@
 
 #include "head_of_line.h"
 #include "http_get.h"
+#include "moves.h"
 #include "server_process.h"
 #include "svc/client/client.h"
 
@@ -190,13 +191,6 @@ long rss_kib(pid_t pid) {
   return -1;
 }
 
-std::vector<std::uint8_t> random_actions(int n, std::uint32_t& state) {
-  std::vector<std::uint8_t> a(n);
-  // Moves only: STOP would end most episodes at once and measure resets instead of steps.
-  for (auto& x : a) x = std::uint8_t(((state = state * 1664525u + 1013904223u) >> 16) % 4);
-  return a;
-}
-
 // Steps per second against a server without --metrics and one with it, their windows taken
 // in turn, while a thread scrapes the second far more often than Prometheus would.
 struct MetricsCost {
@@ -228,7 +222,7 @@ std::vector<MetricsCost> measure_metrics_cost(const std::string& binary,
     a.reset(ha);
     b.reset(hb);
     std::vector<std::vector<std::uint8_t>> actions;
-    for (int k = 0; k < 8; ++k) actions.push_back(random_actions(n, state));
+    for (int k = 0; k < 8; ++k) actions.push_back(svc::bench::random_moves(n, state));
     svc::Batch batch_a, batch_b;
     int ka = 0, kb = 0;
     const long scrapes_before = scrapes;
@@ -303,7 +297,7 @@ int main(int argc, char** argv) {
     svc::Batch batch;  // reused: the client's allocation-free path
     std::uint32_t state = 1;
     std::vector<std::vector<std::uint8_t>> one_actions;
-    for (int k = 0; k < 8; ++k) one_actions.push_back(random_actions(1, state));
+    for (int k = 0; k < 8; ++k) one_actions.push_back(svc::bench::random_moves(1, state));
     int j = 0;
     FloorEcho echo(request_size, reply_size);
     std::tie(floor, lockstep) =
@@ -320,7 +314,7 @@ int main(int argc, char** argv) {
       const auto h = client.make(bump, n, 100).handle;
       client.reset(h);
       std::vector<std::vector<std::uint8_t>> actions;
-      for (int k = 0; k < 8; ++k) actions.push_back(random_actions(n, state));
+      for (int k = 0; k < 8; ++k) actions.push_back(svc::bench::random_moves(n, state));
       int k = 0;
       double requests = 0;
       if (n == 256) {
@@ -362,7 +356,7 @@ int main(int argc, char** argv) {
     rss_before = rss_kib(fresh.pid());
     const auto big = fresh_client.make(config, 4096, 7).handle;
     fresh_client.reset(big);
-    fresh_client.step(big, random_actions(4096, state));
+    fresh_client.step(big, svc::bench::random_moves(4096, state));
     rss_4096 = rss_kib(fresh.pid());
     std::printf("(d) server RSS: %.1f MiB idle, %.1f MiB with 4096 copies of 100x100\n",
                 rss_before / 1024.0, rss_4096 / 1024.0);
