@@ -38,6 +38,7 @@ A2c::A2c(AgentOptions& o)
         "a2c: compass_ties is 0 (favour every equally good compass move) or 1 (the first in "
         "action order)");
   shaping_.favour_first_only(ties == 1);
+  reuse_acting_pass_ = true;
 }
 
 void A2c::update() {
@@ -50,10 +51,10 @@ void A2c::update() {
         // The bootstrap values first: a forward pass keeps its input for backward(), so the
         // training pass must be the critic's last before it.
         next_values = rollout_.next_values(critic_);
-        values = critic_.forward(rollout_.states(), nn::Mode::kTrain);
+        values = rollout_pass(critic_, critic_first_, nn::Mode::kTrain);
       },
       [&] {
-        logits = actor_.forward(rollout_.states(), nn::Mode::kTrain);
+        logits = rollout_pass(actor_, actor_first_, nn::Mode::kTrain);
         for (int k = 0; k < n; ++k) shaping_.apply(logits, k, static_cast<std::size_t>(k));
       });
   const Advantages a = estimate_advantages(

@@ -68,7 +68,17 @@ nn::Matrix OnPolicyActorCritic::probabilities(const nn::Matrix& logits) {
 
 void OnPolicyActorCritic::act(const Observations& observations, std::span<std::uint8_t> actions) {
   to_sparse_features(observations, features_, acting_, bumper_.sense(observations, features_));
-  nn::Matrix logits = actor_.forward(acting_, nn::Mode::kInference);
+  nn::Matrix logits;
+  // The step this is, unless the rollout is complete (then it is the next one's first, acted
+  // on with the weights before the update and computed again after it).
+  const int step = rollout_.steps();
+  if (training_ && reuse_acting_pass_ && step < n_steps_ && actor_.first_layer_by_columns()) {
+    const nn::Matrix first = actor_.forward_first(acting_, 0, acting_.cols());
+    actor_first_.set(step, n_steps_, acting_.cols(), first);
+    logits = actor_.forward_rest(acting_, first, nn::Mode::kInference);
+  } else {
+    logits = actor_.forward(acting_, nn::Mode::kInference);
+  }
   shaping_.act(observations, features_, logits);
   const nn::Matrix p = probabilities(logits);
   for (int i = 0; i < observations.count; ++i) {
@@ -103,9 +113,27 @@ Transition OnPolicyActorCritic::shaped(const Transition& t) {
 }
 
 void OnPolicyActorCritic::learn() {
-  if (!training_ || rollout_.steps() < n_steps_) return;
+  if (!training_) return;
+  if (rollout_.steps() < n_steps_) {
+    // While the server steps: the critic's first layer on the steps observed so far. (On
+    // the side thread it lengthened the round trip more than it saved: that core is the
+    // server's while it steps.)
+    if (critic_.first_layer_by_columns())
+      critic_first_.fill(critic_, rollout_.states(), rollout_.steps(), n_steps_, rollout_.copies());
+    return;
+  }
   update();
   rollout_.clear();
+  actor_first_.clear();
+  critic_first_.clear();
+}
+
+nn::Matrix OnPolicyActorCritic::rollout_pass(nn::Sequential& net, RolloutFirstLayer& first,
+                                             nn::Mode mode) {
+  const nn::SparseBatch& states = rollout_.states();
+  if (!net.first_layer_by_columns()) return net.forward(states, mode);
+  first.fill(net, states, rollout_.steps(), n_steps_, rollout_.copies());
+  return net.forward_rest(states, first.output(), mode);
 }
 
 std::vector<nn::Parameter> OnPolicyActorCritic::parameters() {
@@ -151,6 +179,8 @@ void OnPolicyActorCritic::save(nn::CheckpointWriter& w) {
 
 void OnPolicyActorCritic::load(const nn::CheckpointReader& r) {
   load_actor_critic(r, actor_, critic_, *optimizer_, rng_, updates_);
+  actor_first_.clear();
+  critic_first_.clear();
 }
 
 }  // namespace svc::agent

@@ -1,6 +1,34 @@
 #include "svc/agent/side_thread.h"
 
+#include <chrono>
+
 namespace svc::agent {
+namespace {
+
+// How long each side spins before it sleeps: the side thread for its next job (the jobs of
+// one update follow each other within microseconds), the caller for the side job's end.
+constexpr std::chrono::microseconds kSideSpin{50}, kCallerSpin{100};
+
+void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+// Spins until ready() is true or `budget` has passed; returns ready()'s last answer.
+template <class Ready>
+bool spin(std::chrono::microseconds budget, Ready ready) {
+  const auto until = std::chrono::steady_clock::now() + budget;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (ready()) return true;
+      pause();
+    }
+    if (std::chrono::steady_clock::now() >= until) return ready();
+  }
+}
+
+}  // namespace
 
 SideThread::~SideThread() {
   if (!thread_.joinable()) return;
@@ -13,49 +41,54 @@ SideThread::~SideThread() {
 }
 
 void SideThread::serve() {
-  std::unique_lock lock(mutex_);
+  const auto has_job = [this] { return job_.load(std::memory_order_acquire) != nullptr; };
   for (;;) {
-    wake_.wait(lock, [this] { return stop_ || job_ != nullptr; });
-    if (stop_) return;
-    const std::function<void()>* job = job_;
-    lock.unlock();
+    if (!spin(kSideSpin, has_job)) {
+      std::unique_lock lock(mutex_);
+      side_asleep_ = true;
+      wake_.wait(lock, [&] { return stop_ || has_job(); });
+      side_asleep_ = false;
+      if (stop_) return;
+    }
+    const std::function<void()>* job = job_.load(std::memory_order_acquire);
     std::exception_ptr error;
     try {
       (*job)();
     } catch (...) {
       error = std::current_exception();
     }
-    lock.lock();
     error_ = error;
-    job_ = nullptr;
-    busy_ = false;
-    done_.notify_one();
+    job_.store(nullptr, std::memory_order_relaxed);
+    busy_.store(false, std::memory_order_release);
+    std::lock_guard lock(mutex_);
+    if (caller_asleep_) done_.notify_one();
   }
 }
 
 void SideThread::run(const std::function<void()>& side, const std::function<void()>& here) {
   if (!thread_.joinable()) thread_ = std::thread([this] { serve(); });
+  error_ = nullptr;
+  busy_.store(true, std::memory_order_relaxed);
+  job_.store(&side, std::memory_order_release);
   {
     std::lock_guard lock(mutex_);
-    job_ = &side;
-    busy_ = true;
-    error_ = nullptr;
+    if (side_asleep_) wake_.notify_one();
   }
-  wake_.notify_one();
   std::exception_ptr mine;
   try {
     here();
   } catch (...) {
     mine = std::current_exception();
   }
-  std::exception_ptr theirs;
-  {
+  const auto finished = [this] { return !busy_.load(std::memory_order_acquire); };
+  if (!spin(kCallerSpin, finished)) {
     std::unique_lock lock(mutex_);
-    done_.wait(lock, [this] { return !busy_; });
-    theirs = error_;
+    caller_asleep_ = true;
+    done_.wait(lock, finished);
+    caller_asleep_ = false;
   }
   if (mine) std::rethrow_exception(mine);
-  if (theirs) std::rethrow_exception(theirs);
+  if (error_) std::rethrow_exception(error_);
 }
 
 }  // namespace svc::agent

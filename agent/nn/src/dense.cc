@@ -69,34 +69,56 @@ struct Entries {
 }  // namespace
 
 Matrix Dense::forward(const SparseBatch& x, Mode mode) {
+  Matrix y = forward_columns(x, 0, x.cols());
+  keep_for_backward(x, mode);
+  return y;
+}
+
+Matrix Dense::forward_columns(const SparseBatch& x, int first, int count) const {
   if (x.rows() != weight_.cols())
     throw std::invalid_argument("dense: sparse input has " + std::to_string(x.rows()) +
                                 " rows, expected " + std::to_string(weight_.cols()));
+  if (first < 0 || count < 0 || first + count > x.cols())
+    throw std::out_of_range("dense: columns outside the sparse batch");
   const auto inputs = static_cast<unsigned>(weight_.cols());
   const auto& idx = x.indices();
   const auto& val = x.values();
-  for (int k : idx)
-    if (static_cast<unsigned>(k) >= inputs)
+  for (int k = x.begin(first); k < x.begin(first + count); ++k)
+    if (static_cast<unsigned>(idx[static_cast<std::size_t>(k)]) >= inputs)
       throw std::invalid_argument("dense: sparse input index out of range");
 
-  // y[:, j] = b + sum of the weight columns of sample j's entries.
-  Matrix y(weight_.rows(), x.cols());
+  // y[:, j] = b + sum of the weight columns of sample j's entries: each column on its own, so
+  // a column's sums are the same whichever batch it is computed in.
+  Matrix y(weight_.rows(), count);
   for (Eigen::Index j = 0; j < y.cols(); ++j) y.col(j) = bias_.col(0);
   accumulate_columns(
-      weight_, x.cols(),
+      weight_, count,
       [&](Eigen::Index j) {
-        const int b = x.begin(static_cast<int>(j));
-        return Entries{idx.data() + b, val.data() + b, x.end(static_cast<int>(j)) - b};
+        const int b = x.begin(first + static_cast<int>(j));
+        return Entries{idx.data() + b, val.data() + b, x.end(first + static_cast<int>(j)) - b};
       },
       y);
+  return y;
+}
 
+void Dense::keep_for_backward(const SparseBatch& x, Mode mode) {
+  if (x.rows() != weight_.cols())
+    throw std::invalid_argument("dense: sparse input has " + std::to_string(x.rows()) +
+                                " rows, expected " + std::to_string(weight_.cols()));
   input_is_sparse_ = true;
   row_start_.clear();
-  if (mode == Mode::kInference) return y;
+  if (mode == Mode::kInference) return;
+  const auto inputs = static_cast<unsigned>(weight_.cols());
+  const auto& idx = x.indices();
+  const auto& val = x.values();
   // The entries by input row, for backward(): each weight-gradient column then gathers its
   // samples' gradients once.
   row_start_.assign(inputs + 1, 0);
-  for (int k : idx) ++row_start_[static_cast<std::size_t>(k) + 1];
+  for (int k : idx) {
+    if (static_cast<unsigned>(k) >= inputs)
+      throw std::invalid_argument("dense: sparse input index out of range");
+    ++row_start_[static_cast<std::size_t>(k) + 1];
+  }
   for (unsigned r = 0; r < inputs; ++r) row_start_[r + 1] += row_start_[r];
   row_samples_.resize(idx.size());
   row_values_.resize(idx.size());
@@ -108,7 +130,6 @@ Matrix Dense::forward(const SparseBatch& x, Mode mode) {
       row_values_[static_cast<std::size_t>(slot)] = val[k];
     }
   }
-  return y;
 }
 
 Matrix Dense::backward(const Matrix& grad_out, bool need_input_grad) {

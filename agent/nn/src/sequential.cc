@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "svc/nn/dense.h"
 #include "svc/nn/dropout.h"
 #include "svc/nn/gradient.h"
 
@@ -16,6 +17,34 @@ Matrix Sequential::forward(const Matrix& x, Mode mode) {
 Matrix Sequential::forward(const SparseBatch& x, Mode mode) {
   if (layers_.empty()) throw std::invalid_argument("sequential: no layer takes the sparse input");
   Matrix h = layers_.front()->forward(x, mode);
+  for (std::size_t i = 1; i < layers_.size(); ++i) h = layers_[i]->forward(h, mode);
+  return h;
+}
+
+bool Sequential::first_layer_by_columns() const {
+  return !layers_.empty() && dynamic_cast<const Dense*>(layers_.front().get()) != nullptr;
+}
+
+namespace {
+
+Dense& first_dense(const std::vector<std::unique_ptr<Layer>>& layers) {
+  auto* dense = layers.empty() ? nullptr : dynamic_cast<Dense*>(layers.front().get());
+  if (!dense) throw std::logic_error("sequential: the first layer is not a dense layer");
+  return *dense;
+}
+
+}  // namespace
+
+Matrix Sequential::forward_first(const SparseBatch& x, int first, int count) const {
+  return first_dense(layers_).forward_columns(x, first, count);
+}
+
+Matrix Sequential::forward_rest(const SparseBatch& x, const Matrix& first_output, Mode mode) {
+  Dense& dense = first_dense(layers_);
+  if (first_output.cols() != x.cols() || first_output.rows() != dense.weight().rows())
+    throw std::invalid_argument("sequential: the first layer's output does not fit the batch");
+  dense.keep_for_backward(x, mode);
+  Matrix h = first_output;
   for (std::size_t i = 1; i < layers_.size(); ++i) h = layers_[i]->forward(h, mode);
   return h;
 }

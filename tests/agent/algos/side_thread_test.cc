@@ -3,6 +3,7 @@
 #include "svc/agent/side_thread.h"
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <stdexcept>
 #include <thread>
 
@@ -33,4 +34,18 @@ TEST_CASE("SideThread rethrows either job's exception once both are done, and go
   int n = 0;
   side.run([&] { ++n; }, [] {});
   REQUIRE(n == 1);
+}
+
+TEST_CASE("SideThread hands over jobs in quick succession and after it has gone to sleep") {
+  SideThread side;
+  long total = 0;
+  for (int call = 0; call < 2000; ++call) side.run([&] { total += call; }, [] {});
+  REQUIRE(total == 1999L * 2000 / 2);
+  // Long enough for both sides to stop spinning and sleep: the next hand-over wakes it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  int n = 0;
+  side.run([&] { ++n; }, [] {});
+  // The caller waits past its spin for a long side job.
+  side.run([&] { std::this_thread::sleep_for(std::chrono::milliseconds(5)), ++n; }, [] {});
+  REQUIRE(n == 2);
 }

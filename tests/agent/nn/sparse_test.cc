@@ -148,3 +148,39 @@ TEST_CASE("A split layer is its two halves side by side, on dense and sparse inp
   REQUIRE(p[3].grad->isApprox(*b.parameters()[1].grad, 1e-12));
   REQUIRE_THROWS_AS(split.backward(g, true), std::logic_error);
 }
+
+TEST_CASE("A pass in two parts - the first layer column by column, then the rest - is the pass") {
+  Rng rng(8), same(8);
+  Sequential whole = make_mlp(7, {8, 5}, 3, rng);
+  Sequential parts = make_mlp(7, {8, 5}, 3, same);  // the same weights
+  REQUIRE(parts.first_layer_by_columns());
+  SparseBatch x = example();
+  x.append(example());  // six columns
+  // The first layer's columns computed apart and out of order, as a learner gathers them.
+  Matrix first(8, 6);
+  for (int j : {3, 0, 5, 1, 4, 2}) first.col(j) = parts.forward_first(x, j, 1);
+  first.middleCols(2, 3) = parts.forward_first(x, 2, 3);
+  const Matrix expected = whole.forward(x, Mode::kTrain);
+  const Matrix got = parts.forward_rest(x, first, Mode::kTrain);
+  REQUIRE(got == expected);  // bit for bit
+
+  const Matrix g = random_matrix(3, 6, rng);
+  whole.zero_grad();
+  parts.zero_grad();
+  whole.backward(g, false);
+  parts.backward(g, false);
+  const auto a = whole.parameters(), b = parts.parameters();
+  for (std::size_t p = 0; p < a.size(); ++p) {
+    CAPTURE(a[p].name);
+    REQUIRE(*a[p].grad == *b[p].grad);
+  }
+  // An inference pass keeps nothing for a backward pass, as forward() in kInference.
+  REQUIRE(parts.forward_rest(x, first, Mode::kInference) == whole.forward(x, Mode::kInference));
+  REQUIRE_THROWS_AS(parts.backward(g, false), std::logic_error);
+
+  REQUIRE_THROWS_AS(parts.forward_first(x, 5, 2), std::out_of_range);
+  REQUIRE_THROWS_AS(parts.forward_rest(x, first.leftCols(5), Mode::kTrain), std::invalid_argument);
+  Sequential split = make_split_mlp(7, 4, 8, 2, {5}, 3, rng, 1.0);
+  REQUIRE_FALSE(split.first_layer_by_columns());
+  REQUIRE_THROWS_AS(split.forward_first(x, 0, 1), std::logic_error);
+}

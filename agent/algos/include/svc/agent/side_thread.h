@@ -3,8 +3,15 @@
 // side: on this machine's two cores the update then takes the longer of the two instead of
 // their sum, and since each network still computes exactly what it computed alone (the same
 // sums in the same order), the results do not change by one bit.
+//
+// An update hands the thread several jobs in a row (a2c four, ppo four a minibatch), each a
+// few hundred microseconds. Waking a sleeping thread costs ~25 us a hand-over on this
+// machine (measured both ways: the wake and the wait for its end), so both sides first spin
+// for a short while - the side thread for the next job, the caller for the job's
+// end - and sleep only after that.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <exception>
 #include <functional>
@@ -28,11 +35,12 @@ class SideThread {
  private:
   void serve();
 
-  std::mutex mutex_;
+  std::atomic<const std::function<void()>*> job_{nullptr};
+  std::atomic<bool> busy_{false};
+  std::exception_ptr error_;  // the side job's, written before busy_ turns false
+  std::mutex mutex_;          // for the sleeps, and guards the three flags below
   std::condition_variable wake_, done_;
-  const std::function<void()>* job_ = nullptr;
-  bool busy_ = false, stop_ = false;
-  std::exception_ptr error_;
+  bool stop_ = false, side_asleep_ = false, caller_asleep_ = false;
   std::thread thread_;
 };
 

@@ -15,6 +15,14 @@ class Dense : public Layer {
   // W x + b over the stored entries only; backward() then adds to the touched weight
   // columns only and gives no input gradient (a sparse input is data, not a layer's output).
   Matrix forward(const SparseBatch& x, Mode mode) override;
+  // The output of columns [first, first + count) of `x` as forward() gives it, keeping
+  // nothing: each column is summed on its own, so its bits do not depend on the batch. A
+  // learner computes a rollout's first layer step by step while the server steps, then
+  // trains on the whole (Sequential::forward_rest).
+  Matrix forward_columns(const SparseBatch& x, int first, int count) const;
+  // What backward() needs of the sparse input `x`, as forward(x, mode) keeps it (nothing in
+  // kInference).
+  void keep_for_backward(const SparseBatch& x, Mode mode);
   Matrix backward(const Matrix& grad_out, bool need_input_grad = true) override;
   std::vector<Parameter> parameters() override;
   std::string describe() const override;

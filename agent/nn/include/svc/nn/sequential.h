@@ -27,6 +27,16 @@ class Sequential {
   Matrix forward(const Matrix& x, Mode mode);
   // The first layer must take sparse input (Dense); backward() then gives no input gradient.
   Matrix forward(const SparseBatch& x, Mode mode);
+  // A forward pass over a sparse batch in two parts, for a learner that computes the first
+  // layer of a rollout's samples step by step while the server steps and trains on them all
+  // at once. Both need a Dense first layer (first_layer_by_columns()), whose output column
+  // does not depend on the batch it is computed in. forward_first: the first layer's output
+  // for columns [first, first + count) of `x`, keeping nothing. forward_rest: forward(x,
+  // mode) given the first layer's output of all of x's columns (forward_first's, put
+  // together): the same result, bit for bit, and the same state kept for backward().
+  bool first_layer_by_columns() const;
+  Matrix forward_first(const SparseBatch& x, int first, int count) const;
+  Matrix forward_rest(const SparseBatch& x, const Matrix& first_output, Mode mode);
   Matrix backward(const Matrix& grad_out, bool need_input_grad = true);
   std::vector<Parameter> parameters();
   void zero_grad();
