@@ -12,10 +12,11 @@
 // LEARNERS row: a2c's A2C_PARAMS, the defaults for reinforce and ppo), so the figures are
 // those of the trainings the comparison runs, not of lighter settings.
 //
-//   agent_bench [--seconds S] [--server PATH] [--only NAME]...
+//   agent_bench [--seconds S] [--server PATH] [--only NAME]... [--pairs N]
 //
 // --only (repeatable) runs just the lines whose label (the algorithm, or algorithm-task)
-// starts with one of the NAMEs.
+// starts with one of the NAMEs. --pairs N adds each learner's share of the random walk at
+// 16 copies from N runs taken in turn with it (the median; run_pairs below).
 #include <unistd.h>
 
 #include <algorithm>
@@ -85,6 +86,52 @@ void set_task(const Task& task, const std::string& algo, svc::agent::RunOptions&
   for (const auto& assignment : row) p.set(assignment);
 }
 
+// One training of `algo` on the 12 x 12 loop with `envs` copies, lasting about `seconds`: a
+// first short run measures the rate, the real one is sized from it.
+svc::agent::Progress train_small(const std::string& endpoint, const std::string& algo, int envs,
+                                 double seconds) {
+  svc::agent::RunOptions o;
+  o.algo = algo;
+  o.connect = {endpoint};
+  o.envs = envs;
+  set_learners_row(algo, o.parameters);
+  o.config.set_height(12);
+  o.config.set_width(12);
+  o.config.set_max_steps(200);
+  o.config.set_collision(svc::v1::COLLISION_BUMP);
+  o.report_every_s = 1e9;
+  o.steps = 2000;
+  std::ostringstream sink;
+  const double rate = std::max(100.0, svc::agent::run_train(o, sink).steps_per_s);
+  o.steps = static_cast<std::uint64_t>(rate * seconds);
+  return svc::agent::run_train(o, sink);
+}
+
+// --pairs N: each learner at 16 copies on the 12 x 12 loop, N times in turn with the random
+// walk; the share of the random walk's rate is the median of the N pairs' ratios. On a
+// shared machine one window's rate moves by ~10 % from run to run; pairs taken in turn see
+// the same load.
+void run_pairs(const std::string& endpoint, double seconds, int pairs,
+               const std::vector<std::string>& only, std::map<std::string, double>& json) {
+  for (const std::string algo : {"a2c", "ppo", "reinforce", "svc-a2c"}) {
+    if (!selected(only, algo)) continue;
+    std::vector<double> ratios;
+    std::printf("%-10s envs 16, in turn with random:", algo.c_str());
+    for (int i = 0; i < pairs; ++i) {
+      const double random = train_small(endpoint, "random", 16, seconds).steps_per_s;
+      const double learner = train_small(endpoint, algo, 16, seconds).steps_per_s;
+      ratios.push_back(learner / random);
+      std::printf("  %.0f / %.0f = %.2f", learner, random, ratios.back());
+      std::fflush(stdout);
+    }
+    std::sort(ratios.begin(), ratios.end());
+    const std::size_t n = ratios.size();
+    const double median = n % 2 ? ratios[n / 2] : (ratios[n / 2 - 1] + ratios[n / 2]) / 2;
+    std::printf("  median %.2fx random\n", median);
+    json[json_key(algo) + "_share_of_random_envs16_median"] = median;
+  }
+}
+
 // Every agent at 16 copies on the comparison's tasks; each learner's share of the random
 // walk's rate on the same task.
 void run_tasks(const std::string& endpoint, double seconds, const std::vector<std::string>& only,
@@ -140,7 +187,9 @@ int main(int argc, char** argv) {
   double seconds = 5.0;
   std::string server = SVC_SERVER_BINARY;
   std::vector<std::string> only;
+  int pairs = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--pairs")) pairs = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--server")) server = argv[i + 1];
     if (!std::strcmp(argv[i], "--only")) only.push_back(argv[i + 1]);
@@ -150,22 +199,7 @@ int main(int argc, char** argv) {
   for (const std::string algo : {"random", "a2c", "ppo", "reinforce", "svc-a2c"}) {
     for (int envs : {1, 16, 64}) {
       if (!selected(only, algo)) continue;
-      svc::agent::RunOptions o;
-      o.algo = algo;
-      o.connect = {process.endpoint()};
-      o.envs = envs;
-      set_learners_row(algo, o.parameters);
-      o.config.set_height(12);
-      o.config.set_width(12);
-      o.config.set_max_steps(200);
-      o.config.set_collision(svc::v1::COLLISION_BUMP);
-      o.report_every_s = 1e9;
-      // A first short run measures the rate; the real one lasts about `seconds`.
-      o.steps = 2000;
-      std::ostringstream sink;
-      const double rate = std::max(100.0, svc::agent::run_train(o, sink).steps_per_s);
-      o.steps = static_cast<std::uint64_t>(rate * seconds);
-      const auto p = svc::agent::run_train(o, sink);
+      const auto p = train_small(process.endpoint(), algo, envs, seconds);
       const std::string ceiling = "random_train_steps_per_s_envs" + std::to_string(envs);
       char share[48] = "";
       if (algo != "random" && json.count(ceiling))
@@ -183,6 +217,7 @@ int main(int argc, char** argv) {
     }
   }
   run_tasks(process.endpoint(), seconds, only, json);
+  if (pairs > 0) run_pairs(process.endpoint(), seconds, pairs, only, json);
   svc::bench::print_json_line(json);
   return 0;
 }
