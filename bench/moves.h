@@ -17,12 +17,18 @@ inline std::vector<std::uint8_t> random_moves(int copies, std::uint32_t& state) 
   return moves;
 }
 
-// `count` move vectors from `seed`, for a loop that steps with them in turn.
-inline std::vector<std::vector<std::uint8_t>> move_cycle(int copies, std::uint32_t seed = 1,
-                                                         int count = 8) {
+// `count` move vectors, for a loop that steps with them in turn; `state` goes on to the next
+// call's.
+inline std::vector<std::vector<std::uint8_t>> move_cycle(int copies, std::uint32_t& state,
+                                                         int count) {
   std::vector<std::vector<std::uint8_t>> cycle;
-  for (int k = 0; k < count; ++k) cycle.push_back(random_moves(copies, seed));
+  for (int k = 0; k < count; ++k) cycle.push_back(random_moves(copies, state));
   return cycle;
+}
+
+// The same from `seed`.
+inline std::vector<std::vector<std::uint8_t>> move_cycle(int copies, std::uint32_t seed = 1) {
+  return move_cycle(copies, seed, 8);
 }
 
 }  // namespace svc::bench

@@ -221,8 +221,7 @@ std::vector<MetricsCost> measure_metrics_cost(const std::string& binary,
     const auto ha = a.make(bump, n, 100).handle, hb = b.make(bump, n, 100).handle;
     a.reset(ha);
     b.reset(hb);
-    std::vector<std::vector<std::uint8_t>> actions;
-    for (int k = 0; k < 8; ++k) actions.push_back(svc::bench::random_moves(n, state));
+    const auto actions = svc::bench::move_cycle(n, state, 8);
     svc::Batch batch_a, batch_b;
     int ka = 0, kb = 0;
     const long scrapes_before = scrapes;
@@ -296,8 +295,7 @@ int main(int argc, char** argv) {
 
     svc::Batch batch;  // reused: the client's allocation-free path
     std::uint32_t state = 1;
-    std::vector<std::vector<std::uint8_t>> one_actions;
-    for (int k = 0; k < 8; ++k) one_actions.push_back(svc::bench::random_moves(1, state));
+    const auto one_actions = svc::bench::move_cycle(1, state, 8);
     int j = 0;
     FloorEcho echo(request_size, reply_size);
     std::tie(floor, lockstep) =
@@ -313,8 +311,7 @@ int main(int argc, char** argv) {
     for (int n : {1, 16, 64, 256, 1024}) {
       const auto h = client.make(bump, n, 100).handle;
       client.reset(h);
-      std::vector<std::vector<std::uint8_t>> actions;
-      for (int k = 0; k < 8; ++k) actions.push_back(svc::bench::random_moves(n, state));
+      const auto actions = svc::bench::move_cycle(n, state, 8);
       int k = 0;
       double requests = 0;
       if (n == 256) {

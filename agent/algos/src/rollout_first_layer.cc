@@ -7,10 +7,11 @@ namespace svc::agent {
 
 void RolloutFirstLayer::shape(Eigen::Index rows, int steps, int copies) {
   const Eigen::Index cols = static_cast<Eigen::Index>(steps) * copies;
-  if (output_.rows() == rows && output_.cols() == cols && copies_ == copies) return;
+  if (output_.rows() == rows && output_.cols() == cols &&
+      set_.size() == static_cast<std::size_t>(steps))
+    return;
   output_.resize(rows, cols);
   set_.assign(static_cast<std::size_t>(steps), 0);
-  copies_ = copies;
 }
 
 void RolloutFirstLayer::set(int step, int steps, int copies, const nn::Matrix& columns) {

@@ -69,12 +69,12 @@ struct Entries {
 }  // namespace
 
 Matrix Dense::forward(const SparseBatch& x, Mode mode) {
-  Matrix y = forward_columns(x, 0, x.cols());
-  keep_for_backward(x, mode);
+  Matrix y = forward_columns(x, 0, x.cols());  // checks every entry
+  index_rows(x, mode);
   return y;
 }
 
-Matrix Dense::forward_columns(const SparseBatch& x, int first, int count) const {
+void Dense::check_sparse(const SparseBatch& x, int first, int count) const {
   if (x.rows() != weight_.cols())
     throw std::invalid_argument("dense: sparse input has " + std::to_string(x.rows()) +
                                 " rows, expected " + std::to_string(weight_.cols()));
@@ -82,11 +82,15 @@ Matrix Dense::forward_columns(const SparseBatch& x, int first, int count) const 
     throw std::out_of_range("dense: columns outside the sparse batch");
   const auto inputs = static_cast<unsigned>(weight_.cols());
   const auto& idx = x.indices();
-  const auto& val = x.values();
   for (int k = x.begin(first); k < x.begin(first + count); ++k)
     if (static_cast<unsigned>(idx[static_cast<std::size_t>(k)]) >= inputs)
       throw std::invalid_argument("dense: sparse input index out of range");
+}
 
+Matrix Dense::forward_columns(const SparseBatch& x, int first, int count) const {
+  check_sparse(x, first, count);
+  const auto& idx = x.indices();
+  const auto& val = x.values();
   // y[:, j] = b + sum of the weight columns of sample j's entries: each column on its own, so
   // a column's sums are the same whichever batch it is computed in.
   Matrix y(weight_.rows(), count);
@@ -102,9 +106,12 @@ Matrix Dense::forward_columns(const SparseBatch& x, int first, int count) const 
 }
 
 void Dense::keep_for_backward(const SparseBatch& x, Mode mode) {
-  if (x.rows() != weight_.cols())
-    throw std::invalid_argument("dense: sparse input has " + std::to_string(x.rows()) +
-                                " rows, expected " + std::to_string(weight_.cols()));
+  // The entries are read only to index them, so only then checked.
+  check_sparse(x, 0, mode == Mode::kInference ? 0 : x.cols());
+  index_rows(x, mode);
+}
+
+void Dense::index_rows(const SparseBatch& x, Mode mode) {
   input_is_sparse_ = true;
   row_start_.clear();
   if (mode == Mode::kInference) return;
@@ -114,11 +121,7 @@ void Dense::keep_for_backward(const SparseBatch& x, Mode mode) {
   // The entries by input row, for backward(): each weight-gradient column then gathers its
   // samples' gradients once.
   row_start_.assign(inputs + 1, 0);
-  for (int k : idx) {
-    if (static_cast<unsigned>(k) >= inputs)
-      throw std::invalid_argument("dense: sparse input index out of range");
-    ++row_start_[static_cast<std::size_t>(k) + 1];
-  }
+  for (int k : idx) ++row_start_[static_cast<std::size_t>(k) + 1];
   for (unsigned r = 0; r < inputs; ++r) row_start_[r + 1] += row_start_[r];
   row_samples_.resize(idx.size());
   row_values_.resize(idx.size());

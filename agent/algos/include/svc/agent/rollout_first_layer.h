@@ -31,7 +31,6 @@ class RolloutFirstLayer {
 
   nn::Matrix output_;
   std::vector<char> set_;  // per step
-  int copies_ = 0;
 };
 
 }  // namespace svc::agent

@@ -32,6 +32,12 @@ class Dense : public Layer {
   Matrix& bias() { return bias_; }
 
  private:
+  // A sparse input of the wrong size, columns outside it or an entry of columns [first,
+  // first + count) out of range: std::invalid_argument / std::out_of_range.
+  void check_sparse(const SparseBatch& x, int first, int count) const;
+  // keep_for_backward() of a checked input.
+  void index_rows(const SparseBatch& x, Mode mode);
+
   Matrix weight_, bias_;  // outputs x inputs, outputs x 1
   Matrix weight_grad_, bias_grad_;
   SavedBatch input_;
