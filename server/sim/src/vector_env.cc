@@ -1,5 +1,6 @@
 #include "svc/sim/vector_env.h"
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
@@ -100,7 +101,19 @@ void VectorEnv::step(std::span<const std::uint8_t> actions) {
 }
 
 void VectorEnv::step_range(std::span<const std::uint8_t> actions, int begin, int end) {
+  // What the copies ahead will read is asked for while this one steps (Env::prefetch_env and
+  // the rest), so that their cache misses overlap instead of coming one after another.
+  constexpr int kAhead = 6;
+  const auto ask = [&](int i) {
+    const auto in_range = [&](int copy) { return copy >= begin && copy < end; };
+    if (in_range(i + 3 * kAhead)) envs_[i + 3 * kAhead]->prefetch_env();
+    if (in_range(i + 2 * kAhead)) envs_[i + 2 * kAhead]->prefetch_world();
+    if (in_range(i + kAhead) && !pending_reset_[i + kAhead])
+      envs_[i + kAhead]->prefetch(actions[i + kAhead]);
+  };
+  for (int i = begin - 3 * kAhead; i < begin; ++i) ask(i);
   for (int i = begin; i < end; ++i) {
+    ask(i);
     Env& env = *envs_[i];
     has_final_[i] = 0;
     if (pending_reset_[i]) {

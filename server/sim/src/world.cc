@@ -53,6 +53,22 @@ void World::enter(std::size_t index, Cell becomes) {
   gray_[index] = cell_gray(becomes);
 }
 
+void World::prefetch(Action action) const {
+  if (ended_ || action == Action::kStop) return;
+  const int move = static_cast<int>(action);
+  const std::size_t target = robot_ + offsets_[move];
+  __builtin_prefetch(&cells_[target]);
+  __builtin_prefetch(&visits_[target]);
+  // A move up or down brings a new row into the window, at the pad's distance beyond the
+  // target: both ends of it (a row of the window can straddle two cache lines).
+  // (A move into the border's wall has it outside the grid: nothing to ask for then.)
+  const std::ptrdiff_t edge = std::ptrdiff_t(target) + std::ptrdiff_t(pad_) * offsets_[move];
+  if (kActionDRow[move] != 0 && edge >= pad_ && edge + pad_ < std::ptrdiff_t(gray_.size())) {
+    __builtin_prefetch(gray_.data() + (edge - pad_));
+    __builtin_prefetch(gray_.data() + (edge + pad_));
+  }
+}
+
 StepOutcome World::step(Action action) {
   const Config& cfg = *config_;
   StepOutcome out;

@@ -38,6 +38,20 @@ class Env {
   // Advances the episode. Throws Error(kInvalidArgument) for an action outside 0..4 and
   // Error(kFailedPrecondition) before the first reset or once the episode has ended.
   StepOutcome step(int action);
+  // Hints that step(action) comes soon, in three stages some copies apart, for a VectorEnv
+  // stepping many copies in turn: each stage reads only what the one before brought in (this
+  // Env's pointer to its world, then the World, then the cells the move reads; World::prefetch).
+  // They change nothing, and ignore what step() would refuse.
+  void prefetch_env() const { __builtin_prefetch(&world_); }
+  void prefetch_world() const {
+    const char* w = reinterpret_cast<const char*>(world_.get());
+    if (!w) return;
+    for (std::size_t line = 0; line < sizeof(World); line += 64) __builtin_prefetch(w + line);
+  }
+  void prefetch(int action) const {
+    if (world_ && action >= 0 && action < kNumActions)
+      world_->prefetch(static_cast<Action>(action));
+  }
 
   const Config& config() const { return config_; }
   bool started() const { return world_ != nullptr; }

@@ -32,6 +32,10 @@ class World {
 
   // Applies one action; the episode must not have ended. Actions are checked by the caller.
   StepOutcome step(Action action);
+  // Asks the memory system for what step(action) and the sensor after it will read: with
+  // hundreds of worlds stepped in turn, their grids do not stay in the cache, and a step that
+  // waits for its cell costs several times its work. Only a hint: it changes nothing.
+  void prefetch(Action action) const;
 
   int height() const { return height_; }
   int width() const { return width_; }
