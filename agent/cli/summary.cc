@@ -49,6 +49,29 @@ void print_summary(std::ostream& out, const std::string& agent,
                   s.stddev, s.min, s.max);
     out << line;
   }
+  print_known_left(out, results);
+}
+
+void print_known_left(std::ostream& out, const std::vector<EpisodeResult>& results) {
+  // What the robot knew was left when it ran out of steps: whether it had explored everything
+  // (frontier 0) and how much dirt it had seen and not cleaned - why it did not STOP.
+  int limit = 0, explored = 0, known = 0;
+  double dirt = 0;
+  for (const auto& r : results) {
+    if (r.known_dirt_end < 0) return;  // not the memory observation
+    if (!r.truncated) continue;
+    ++limit;
+    explored += r.frontier_end == 0;
+    known += r.known_dirt_end > 0;
+    dirt += r.known_dirt_end;
+  }
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "at the step limit: %d of %zu episodes; of them %d with nothing left to explore "
+                "(frontier 0), %d with known reachable dirt left (mean %.1f cells, counted to "
+                "255)\n",
+                limit, results.size(), explored, known, limit ? dirt / limit : 0.0);
+  out << line;
 }
 
 void write_episode_csv(const std::string& path, const std::string& agent,

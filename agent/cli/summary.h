@@ -19,6 +19,9 @@ std::vector<MetricSummary> summarize(const std::vector<EpisodeResult>& results);
 double mean_metric(const std::vector<EpisodeResult>& results, const std::string& name);
 void print_summary(std::ostream& out, const std::string& agent,
                    const std::vector<EpisodeResult>& results);
+// With the memory observation: the episodes that reached max_steps, and what their last
+// observation's summaries said was left (EpisodeResult::known_dirt_end, frontier_end).
+void print_known_left(std::ostream& out, const std::vector<EpisodeResult>& results);
 void write_episode_csv(const std::string& path, const std::string& agent,
                        const std::vector<EpisodeResult>& results);
 

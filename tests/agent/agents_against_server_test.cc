@@ -144,11 +144,45 @@ TEST_CASE(
     INFO("seed " << r.seed);
     CHECK(r.info.collisions == 0);
     CHECK(r.info.steps < 20000);  // ended by its STOP
+    CHECK(!r.truncated);
     CHECK(r.info.dirt_cleaned > 0.9);
+    // It STOPs when its last observation's summaries say nothing is left.
+    CHECK(r.known_dirt_end == 0);
+    CHECK(r.frontier_end == 0);
   }
+  CHECK_THAT(out.str(), Catch::Contains("at the step limit: 0 of 8 episodes"));
   RunOptions plain = server.options("compass");
   plain.episodes = 1;
   CHECK_THROWS_WITH(run_eval(plain, out), Catch::Contains("memory_compass=1"));
+}
+
+TEST_CASE("eval says what the robot knew was left in episodes that ran out of steps") {
+  test::LocalServer server;
+  RunOptions e = server.options("random");
+  e.config.set_observation(svc::v1::OBSERVATION_MODE_MEMORY);
+  e.config.set_height(16);
+  e.config.set_width(16);
+  e.config.set_collision(svc::v1::COLLISION_BUMP);  // only the step limit ends an episode
+  e.config.set_max_steps(30);
+  e.episodes = 4;
+  e.envs = 4;
+  std::ostringstream out;
+  for (const EpisodeResult& r : run_eval(e, out)) {
+    CHECK(r.truncated);
+    // 30 random steps see dirt they do not clean and leave most of a 16 x 16 map unseen.
+    CHECK(r.known_dirt_end > 0);
+    CHECK(r.frontier_end > 0);
+  }
+  CHECK_THAT(out.str(), Catch::Contains("at the step limit: 4 of 4 episodes; of them 0 with "
+                                        "nothing left to explore (frontier 0), 4 with known "
+                                        "reachable dirt left"));
+
+  // With the window alone there are no summaries to read.
+  RunOptions plain = server.options("random");
+  plain.episodes = 2;
+  std::ostringstream plain_out;
+  for (const EpisodeResult& r : run_eval(plain, plain_out)) CHECK(r.known_dirt_end == -1);
+  CHECK_THAT(plain_out.str(), !Catch::Contains("at the step limit"));
 }
 
 // Residual policy learning: an untrained a2c starts near the compass agent it is a residual

@@ -15,7 +15,13 @@ namespace svc::agent {
 
 struct EpisodeResult {
   std::uint64_t seed = 0;
-  Info info;  // the metrics at the episode's end (docs/world.md, Infos and metrics)
+  Info info;               // the metrics at the episode's end (docs/world.md, Infos and metrics)
+  bool truncated = false;  // it ran out of steps (max_steps), no STOP or wall ended it
+  // With the memory observation, its two summaries in the episode's last observation:
+  // reachable known dirt and frontier (each at most 255), what the robot knew was left when
+  // the episode ended; -1 with other observations.
+  int known_dirt_end = -1;
+  int frontier_end = -1;
 };
 
 std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int episodes,
