@@ -1,6 +1,5 @@
 #include "svc/sim/vector_env.h"
 
-#include <algorithm>
 #include <cstring>
 #include <string>
 
