@@ -3,23 +3,10 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "svc/v1/vocabulary.h"
+#include "spec_sizes.h"
+#include "svc/agent/features.h"
 
 namespace svc::agent {
-namespace {
-
-// Where the memory observation's first summary plane starts (docs/world.md, The memory
-// observation: the levels' planes, then the summaries, then the compass's), or -1.
-std::ptrdiff_t summaries_offset(const v1::EnvSpec& spec) {
-  const auto& shape = spec.observation_shape();
-  if (spec.config().observation() != v1::OBSERVATION_MODE_MEMORY || shape.size() != 3) return -1;
-  const int extra = SVC_V1_MEMORY_SUMMARY_PLANES +
-                    (spec.config().memory_compass() ? SVC_V1_MEMORY_COMPASS_PLANES : 0);
-  const int levels = (static_cast<int>(shape[0]) - extra) / SVC_V1_MEMORY_LEVEL_PLANES;
-  return std::ptrdiff_t{SVC_V1_MEMORY_LEVEL_PLANES} * levels * shape[1] * shape[2];
-}
-
-}  // namespace
 
 std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int episodes,
                                     std::uint64_t seed) {
@@ -30,10 +17,10 @@ std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int epis
   const std::size_t size = env.observation_size();
   std::vector<EpisodeResult> results;
   std::vector<std::uint8_t> current, next, actions(copies);
-  const std::ptrdiff_t summaries = summaries_offset(env.spec());
-  const std::ptrdiff_t plane = summaries < 0 ? 0
-                                             : std::ptrdiff_t{env.spec().observation_shape(1)} *
-                                                   env.spec().observation_shape(2);
+  // With the memory observation, its layout: where the summaries are.
+  const bool memory = env.spec().config().observation() == v1::OBSERVATION_MODE_MEMORY;
+  Parameters defaults;
+  const FeatureSpec layout = memory ? feature_spec(env.spec(), defaults, 1) : FeatureSpec{};
 
   for (int first = 0; first < episodes; first += copies) {
     const int in_round = std::min(copies, episodes - first);
@@ -57,11 +44,13 @@ std::vector<EpisodeResult> evaluate(Agent& agent, RemoteVectorEnv& env, int epis
           EpisodeResult& r = round[c];
           r = {seed + static_cast<std::uint64_t>(first + c), b.final_infos[k]};
           r.truncated = b.truncated[c] != 0;
-          if (summaries >= 0) {
+          if (memory) {
             // `next` holds where the last action led: the episode's final observation.
-            const std::uint8_t* last = next.data() + size * static_cast<std::size_t>(c);
-            r.known_dirt_end = last[summaries];
-            r.frontier_end = last[summaries + plane];
+            const auto left = memory_summaries(std::span<const std::uint8_t>(next).subspan(
+                                                   size * static_cast<std::size_t>(c), size),
+                                               layout);
+            r.known_dirt_end = left.known_dirt;
+            r.frontier_end = left.frontier;
           }
         }
       }

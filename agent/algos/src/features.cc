@@ -69,8 +69,7 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
     if (bumped >= 0) out.add(next + bumped);
     next += kMoves;
   }
-  const int dirt = obs[static_cast<std::size_t>(summary_plane(s) * plane)];
-  const int frontier = obs[static_cast<std::size_t>((summary_plane(s) + 1) * plane)];
+  const auto [dirt, frontier] = memory_summaries(obs, s);
   const double scale = 1.0 / std::log(256.0);
   if (dirt == 0) out.add(next);
   if (frontier == 0) out.add(next + 1);
@@ -105,6 +104,13 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
 }
 
 }  // namespace
+
+MemorySummaries memory_summaries(std::span<const std::uint8_t> observation,
+                                 const FeatureSpec& spec) {
+  const std::size_t plane = static_cast<std::size_t>(spec.frame_cells);
+  const std::size_t first = static_cast<std::size_t>(summary_plane(spec)) * plane;
+  return {observation[first], observation[first + plane]};
+}
 
 int FeatureSpec::inputs() const {
   switch (encoding) {

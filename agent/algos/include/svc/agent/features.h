@@ -66,6 +66,15 @@ void to_sparse_features(const Observations& observations, const FeatureSpec& spe
 void append_sparse_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
                             nn::SparseBatch& out, int bumped = -1);
 
+// The memory observation's two summaries (docs/world.md, The memory observation): reachable
+// known dirt and frontier, each counted to 255. Needs the memory encoding.
+struct MemorySummaries {
+  int known_dirt = 0;
+  int frontier = 0;
+};
+MemorySummaries memory_summaries(std::span<const std::uint8_t> observation,
+                                 const FeatureSpec& spec);
+
 // True when the observation shows a wall on all four sides of the robot: no move can do
 // anything but hit one. The learners then STOP - the one action left that does not - since
 // with only the four moves a walled-in start (about one map in a hundred at 100 x 100) would
