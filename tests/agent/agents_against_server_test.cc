@@ -135,6 +135,27 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("a2c with dirt_presence keeps it in its checkpoint: eval builds the same network") {
+  test::LocalServer server;
+  RunOptions o = server.options("a2c");
+  o.config.set_observation(svc::v1::OBSERVATION_MODE_MEMORY);
+  o.config.set_memory_levels(4);
+  o.config.set_collision(svc::v1::COLLISION_TERMINATE);
+  o.parameters.set("with_stop=1");
+  o.parameters.set("dirt_presence=1");
+  o.envs = 2;
+  o.steps = 200;
+  o.save = temp_path("a2c_presence.ckpt");
+  std::ostringstream out;
+  REQUIRE(run_train(o, out).steps >= 200);
+  RunOptions e = o;
+  e.parameters = {};  // from the checkpoint alone
+  e.load = o.save;
+  e.episodes = 2;
+  CHECK(run_eval(e, out).size() == 2);
+  fs::remove(o.save);
+}
+
 TEST_CASE(
     "compass cleans a map to the end and STOPs, and without its compass it is a clear error") {
   test::LocalServer server;

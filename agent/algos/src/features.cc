@@ -101,6 +101,16 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
       next += plane;
     }
   }
+  // A block's known dirt as present or not: a lone cell in a 27 x 27 block is a byte of 1,
+  // an input of 1/255 above, too faint for the policy to head for; here it is a 1.
+  if (s.dirt_presence) {
+    for (int level = 1; level < s.levels; ++level) {
+      const std::uint8_t* p = obs.data() + (kLevelPlanes * level + v1::MEMORY_KIND_DIRT) * plane;
+      for (int cell = 0; cell < plane; ++cell)
+        if (p[cell]) out.add(next + cell);
+      next += plane;
+    }
+  }
 }
 
 }  // namespace
@@ -120,7 +130,8 @@ int FeatureSpec::inputs() const {
       return frames_used * frame_cells * kKinds + (bumper ? kMoves : 0);
     case Encoding::kMemory:
       return memory_fine_inputs(*this) +
-             static_cast<int>(std::size(kCoarseKinds)) * (levels - 1) * frame_cells;
+             (static_cast<int>(std::size(kCoarseKinds)) + (dirt_presence ? 1 : 0)) * (levels - 1) *
+                 frame_cells;
   }
   return 0;
 }

@@ -35,7 +35,8 @@ inline int policy_actions(const v1::EnvSpec& spec, Parameters& p) {
 
 // The input encoding of the learners: the memory encoding for the memory observation, else
 // from their parameters "onehot" (1: cell kinds, 0: grey levels) and "frames" (one-hot: how
-// many of the newest frames), and "bumper" (features.h).
+// many of the newest frames), "bumper", and for the memory encoding "dirt_presence"
+// (features.h).
 inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int default_frames) {
   FeatureSpec f;
   const auto& shape = spec.observation_shape();
@@ -50,6 +51,7 @@ inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int defa
     f.frame_cells = static_cast<int>(shape[1] * shape[2]);
     f.side = static_cast<int>(shape[2]);
     f.compass = spec.config().memory_compass() != 0;
+    f.dirt_presence = p.integer("dirt_presence", 0) != 0;
     // svc.proto's layout (svc/v1/vocabulary.h): a level's planes, the summaries, the compass.
     constexpr int kLevelPlanes = SVC_V1_MEMORY_LEVEL_PLANES;
     const int extra = SVC_V1_MEMORY_SUMMARY_PLANES + (f.compass ? SVC_V1_MEMORY_COMPASS_PLANES : 0);

@@ -13,8 +13,10 @@
 //   and ln(1+f)/ln 256; with the compass (memory_compass=1), its eight move bits and both
 //   distances as ln(1+d)/ln 256. The coarse part: the UNKNOWN, WALL and DIRT planes of levels 1..
 //   as byte/255 (where there is dirt, what is left to explore, and what stands in the way; the
-//   other kinds follow from them). The fine part is sparse and rich, the coarse part dense:
-//   split() is where the second begins, for a first layer that treats them apart.
+//   other kinds follow from them); with dirt_presence, then the DIRT planes of levels 1.. again
+//   as 0/1, a block with any known dirt a 1 (a lone dirt cell far away is otherwise an input
+//   of 1/255). The fine part is sparse and rich, the coarse part dense: split() is where the
+//   second begins, for a first layer that treats them apart.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +41,9 @@ struct FeatureSpec {
   // Four more inputs, the robot's bumper - "the move I tried last hit a wall" - one for each
   // move (bumped_move below); one-hot and memory encodings.
   bool bumper = false;
+  // Memory: the coarse levels' known dirt once more, as present (1) or not (parameter
+  // dirt_presence).
+  bool dirt_presence = false;
   int inputs() const;
   // Memory: the inputs of the fine part, [0, split()); the rest are the coarse part.
   int split() const;

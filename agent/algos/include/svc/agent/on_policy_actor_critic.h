@@ -11,7 +11,7 @@
 // planned steps, as RL Zoo's "lin_" schedules and CleanRL's anneal_lr), mask_walls (1),
 // isolation_shaping (0; > 0: the weight of the lone-dirt potential, isolation_shaping.h),
 // hidden1, hidden2, coarse_hidden (the networks, spec_sizes.h), with_stop, frames, bumper,
-// onehot (the inputs, features.h).
+// onehot, dirt_presence (the inputs, features.h).
 #pragma once
 
 #include <cstdint>
