@@ -58,9 +58,12 @@ int memory_fine_inputs(const FeatureSpec& s) {
 void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::SparseBatch& out,
                    int bumped) {
   const int plane = s.frame_cells;
+  auto level_plane = [&](int level, int kind) {
+    return obs.data() + (kLevelPlanes * level + kind) * plane;
+  };
   // Level 0: one-hot (bytes 0 or 255).
   for (int kind = 0; kind < kLevelPlanes; ++kind) {
-    const std::uint8_t* p = obs.data() + kind * plane;
+    const std::uint8_t* p = level_plane(0, kind);
     for (int cell = 0; cell < plane; ++cell)
       if (p[cell]) out.add(kind * plane + cell);
   }
@@ -95,7 +98,7 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
   constexpr nn::Scalar kByte = nn::Scalar(1) / nn::Scalar(255);
   for (int level = 1; level < s.levels; ++level) {
     for (int kind : kCoarseKinds) {
-      const std::uint8_t* p = obs.data() + (kLevelPlanes * level + kind) * plane;
+      const std::uint8_t* p = level_plane(level, kind);
       for (int cell = 0; cell < plane; ++cell)
         if (p[cell]) out.add(next + cell, static_cast<nn::Scalar>(p[cell]) * kByte);
       next += plane;
@@ -105,7 +108,7 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
   // an input of 1/255 above, too faint for the policy to head for; here it is a 1.
   if (s.dirt_presence) {
     for (int level = 1; level < s.levels; ++level) {
-      const std::uint8_t* p = obs.data() + (kLevelPlanes * level + v1::MEMORY_KIND_DIRT) * plane;
+      const std::uint8_t* p = level_plane(level, v1::MEMORY_KIND_DIRT);
       for (int cell = 0; cell < plane; ++cell)
         if (p[cell]) out.add(next + cell);
       next += plane;
