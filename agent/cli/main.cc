@@ -156,8 +156,15 @@ int main(int argc, char** argv) {
   add_common(*e, eval, eval_flags);
   e->add_option("--load", eval.load, "checkpoint of a trained agent");
   e->add_option("--episodes", eval.episodes, "episodes to run")->capture_default_str();
-  e->add_flag("--deterministic", eval.deterministic,
-              "act with the most likely action (argmax) instead of a sample of the policy");
+  auto* most_likely =
+      e->add_flag("--deterministic", eval.choice.most_likely,
+                  "act with the most likely action (argmax) instead of a sample of the policy");
+  e->add_option("--temperature", eval.choice.temperature,
+                "sample the policy at this temperature: softmax(logits / T), p^(1/T) "
+                "renormalised; above 1 flatter, below 1 sharper")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 1000.0))
+      ->excludes(most_likely);
   e->add_option("--csv", eval.csv, "CSV with one row per episode");
   e->add_option("--record", eval.record,
                 "film the episode of --seed to FILE: .gif (animated), .avi (MJPG) or another "

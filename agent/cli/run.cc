@@ -94,6 +94,15 @@ std::string progress_line(const std::string& algo, const Progress& p) {
   return s + "\n";
 }
 
+// The "actions:" line of an evaluation.
+std::string describe(const ActionChoice& c) {
+  if (c.most_likely) return "the most likely (--deterministic)";
+  if (c.temperature == 1.0) return "sampled";
+  char text[64];
+  std::snprintf(text, sizeof text, "sampled at temperature %g", c.temperature);
+  return text;
+}
+
 }  // namespace
 
 Registry& default_registry() {
@@ -200,7 +209,7 @@ void record_episode(const RunOptions& o, std::ostream& out) {
   const auto reader = read_checkpoint(o.load);
   auto agent = make_agent(one, env.spec(), 1, reader.get());
   agent->set_training(false);
-  agent->set_deterministic(o.deterministic);
+  agent->set_action_choice(o.choice);
   record::RecorderOptions ro;
   ro.max_frames = o.record_frames;
   ro.captions = true;
@@ -248,10 +257,8 @@ std::vector<EpisodeResult> run_eval(const RunOptions& o, std::ostream& out) {
   auto agent = make_agent(eo, c.env->spec(), c.env->num_copies(), reader.get());
   if (agent->learns() && o.load.empty())
     out << "note: evaluating an untrained " << o.algo << " (no --load)\n";
-  agent->set_deterministic(o.deterministic);
-  if (agent->learns())
-    out << "actions: " << (o.deterministic ? "the most likely (--deterministic)" : "sampled")
-        << "\n";
+  agent->set_action_choice(o.choice);
+  if (agent->learns()) out << "actions: " << describe(o.choice) << "\n";
   const auto results = evaluate(*agent, *c.env, o.episodes, o.seed);
   if (!o.csv.empty()) write_episode_csv(o.csv, o.algo, results);
   print_summary(out, o.algo, results);

@@ -32,7 +32,7 @@ struct RunOptions {
   double report_every_s = 5.0;
   // eval
   int episodes = 10;
-  bool deterministic = false;  // argmax actions instead of samples
+  ActionChoice choice;  // --deterministic (argmax actions) or --temperature of the samples
   std::string csv;
   std::string record;        // film the episode of `seed` to this GIF or video
   int record_frames = 2000;  // at most this many frames

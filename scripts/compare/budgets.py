@@ -21,12 +21,15 @@ class Budget:
     """`steps` on the evaluation's maps, or `stages`: a curriculum, each stage continuing from
     the previous one's checkpoint. `params` are `--param name=value` for training (the
     checkpoint carries them to evaluation); `sets` are `--set name=value` for training,
-    evaluation and films alike, since they change what the agent observes."""
+    evaluation and films alike, since they change what the agent observes. `temperature`: the
+    evaluation samples the policy at it (`svc-agent eval --temperature`; training always at
+    1), and a row other than 1 is also evaluated at 1 in the same run."""
     steps: int = 0
     envs: int = 16
     params: tuple = ()
     sets: tuple = ()
     stages: tuple = ()
+    temperature: float = 1.0
 
     def __post_init__(self):
         # Lists are the natural thing to write in the table; the budget stays immutable.
@@ -34,6 +37,8 @@ class Budget:
             object.__setattr__(self, name, tuple(getattr(self, name)))
         if bool(self.steps) == bool(self.stages):
             raise ValueError("a Budget has either steps or stages")
+        if not self.temperature > 0:
+            raise ValueError("a Budget's temperature must be above 0")
 
     @property
     def total_steps(self):

@@ -242,6 +242,30 @@ TEST_CASE("Evaluation is reproducible: same seed, same episodes") {
   }
 }
 
+TEST_CASE("eval --temperature samples a learner's policy flatter, and says so") {
+  test::LocalServer server;
+  RunOptions e = server.options("a2c");  // untrained: its first weights, the same each run
+  e.episodes = 4;
+  e.envs = 2;
+  e.seed = 91;
+  std::ostringstream plain_out, one_out, hot_out;
+  const auto plain = run_eval(e, plain_out);
+  e.choice.temperature = 1.0;
+  const auto one = run_eval(e, one_out);
+  e.choice.temperature = 8.0;
+  const auto hot = run_eval(e, hot_out);
+  REQUIRE(plain.size() == hot.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    CHECK(one[i].info.cleaned == plain[i].info.cleaned);  // T = 1 is the policy as trained
+    CHECK(one[i].info.steps == plain[i].info.steps);
+    differs = differs || hot[i].info.cleaned != plain[i].info.cleaned;
+  }
+  CHECK(differs);
+  CHECK_THAT(plain_out.str(), Catch::Contains("actions: sampled\n"));
+  CHECK_THAT(hot_out.str(), Catch::Contains("actions: sampled at temperature 8"));
+}
+
 TEST_CASE("eval --record films the evaluated episode for every agent") {
   test::LocalServer server;
   for (const auto& algo : default_registry().names()) {

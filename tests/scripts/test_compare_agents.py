@@ -195,6 +195,26 @@ class ScriptOnStandIns(unittest.TestCase):
         self.assertIn("reproduction: compare.csv is identical to "
                       + os.path.join(out, "compare.csv") + " (32 rows)", r.stdout)
 
+    def test_a_learner_sampled_at_a_temperature_is_reported_beside_itself_at_1(self):
+        out = os.path.join(self.dir.name, "results")
+        r = run_script(self.TINY + ["--task", "full", "--no-compass", "--agents", "greedy,a2c",
+                                    "--seeds", "2", "--no-film", "--out", out])
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with open(os.path.join(out, "compare.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        scores = {}
+        for x in rows:
+            scores.setdefault(x["agent"], []).append(float(x["dirt_cleaned"]))
+        self.assertEqual(sorted(scores), ["a2c", "a2c at T 1", "greedy"])
+        self.assertEqual(len(scores["a2c at T 1"]), len(scores["a2c"]))  # 2 runs x 4 maps
+        self.assertNotEqual(scores["a2c at T 1"], scores["a2c"])
+        with open(os.path.join(out, "compare.md")) as f:
+            md = f.read()
+        for row in ("| a2c | 2 |", "| a2c at T 1 | 2 |", "| a2c at T 1 | 8 |"):
+            self.assertIn(row, md)  # both tables: over runs, and every metric
+        self.assertIn("a2c's at temperature 1.4 (its LEARNERS row; training at 1), and at 1 "
+                      "as 'a2c at T 1'", md)
+
     def test_a_failing_stage_names_itself_and_its_command(self):
         r = run_script(self.TINY + ["--out", os.path.join(self.dir.name, "r")],
                        env={"FAKE_SVC_AGENT_FAIL": "eval:greedy"})

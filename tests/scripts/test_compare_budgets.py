@@ -87,6 +87,9 @@ class Plans(unittest.TestCase):
                 parse_curriculum(bad)
         with self.assertRaises(ValueError):
             Budget(steps=10, stages=[Stage(8, 8, 10)])
+        for bad in (0, -1.5):
+            with self.assertRaises(ValueError):
+                Budget(steps=10, temperature=bad)
 
 
 class StopShare(unittest.TestCase):
@@ -291,6 +294,35 @@ class CommandLines(unittest.TestCase):
         chosen = dry_run("--agents", "greedy,a2c", "--deterministic")
         self.assertIn("--deterministic", chosen["eval a2c"])
         self.assertNotIn("--deterministic", chosen["eval greedy"])
+
+    def test_a_row_sampled_at_a_temperature_is_also_evaluated_at_1_on_the_same_runs(self):
+        table = load_script_table().LEARNERS
+        hot = {(task, a): b.temperature for task, rows in table.items()
+               for a, b in rows.items() if b.temperature != 1}
+        self.assertIn(("full-no-compass", "a2c"), hot)  # the row this is for
+        commands = dry_run("--task", "full", "--no-compass", "--seeds", "2", "--untrained")
+        for seed in ("1", "10001"):
+            tuned = commands[f"eval a2c seed {seed}"]
+            at_one = commands[f"eval a2c seed {seed} at T 1"]
+            self.assertEqual(float(value(tuned, "--temperature")),
+                             hot["full-no-compass", "a2c"])
+            self.assertIsNone(value(at_one, "--temperature"))
+            self.assertEqual(value(at_one, "--load"), value(tuned, "--load"))
+            self.assertNotEqual(value(at_one, "--csv"), value(tuned, "--csv"))
+            for flag in ("--seed", "--episodes", "--height", "--max-steps"):
+                self.assertEqual(value(at_one, flag), value(tuned, flag), flag)
+        # The untrained learner acts as the trained one's row says.
+        self.assertEqual(float(value(commands["eval a2c untrained"], "--temperature")),
+                         hot["full-no-compass", "a2c"])
+        for name in ("reinforce", "svc-a2c"):
+            if ("full-no-compass", name) not in hot:
+                self.assertNotIn(f"eval {name} seed 1 at T 1", commands)
+                self.assertIsNone(value(commands[f"eval {name} seed 1"], "--temperature"))
+        # --deterministic: the most likely action for every learner, no temperature, no T 1 row.
+        argmax = dry_run("--task", "full", "--no-compass", "--deterministic")
+        self.assertNotIn("eval a2c at T 1", argmax)
+        self.assertIn("--deterministic", argmax["eval a2c"])
+        self.assertIsNone(value(argmax["eval a2c"], "--temperature"))
 
     def test_bad_budget_flags_are_clear_errors(self):
         for args, message in ((["--curriculum", "8x8"], "is not HEIGHTxWIDTH:STEPS"),

@@ -82,7 +82,7 @@ void OnPolicyActorCritic::act(const Observations& observations, std::span<std::u
   shaping_.act(observations, features_, logits);
   const nn::Matrix p = probabilities(logits);
   for (int i = 0; i < observations.count; ++i) {
-    actions[i] = choose_action(p, i, rng_, deterministic_);
+    actions[i] = choose_action(p, i, rng_, choice_);
     if (p.rows() < 5 && shaping_.walled(i)) actions[i] = kStopAction;
     bumper_.chose(i, actions[i]);
   }

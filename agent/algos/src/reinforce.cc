@@ -56,7 +56,7 @@ void Reinforce::act(const Observations& observations, std::span<std::uint8_t> ac
   shaping_.act(observations, features_, logits);
   const nn::Matrix p = nn::softmax_columns(logits);
   for (int i = 0; i < observations.count; ++i) {
-    actions[i] = choose_action(p, i, rng_, deterministic_);
+    actions[i] = choose_action(p, i, rng_, choice_);
     if (p.rows() < 5 && shaping_.walled(i)) actions[i] = kStopAction;
   }
 }

@@ -103,7 +103,7 @@ void SvcA2c::act(const Observations& observations, std::span<std::uint8_t> actio
       actions[i] = static_cast<std::uint8_t>(
           rng_.below(static_cast<std::uint32_t>(std::min(4, arch_.actions))));
     else
-      actions[i] = choose_action(last_probabilities_, i, rng_, deterministic_);
+      actions[i] = choose_action(last_probabilities_, i, rng_, choice_);
     if (arch_.actions < 5 && walled_in(observations[i], features_)) actions[i] = kStopAction;
   }
 }

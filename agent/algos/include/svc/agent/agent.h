@@ -42,6 +42,15 @@ struct Transition {
   Observations next_observations;
 };
 
+// How an evaluated learner picks its action from its policy's distribution p: a sample of p
+// flattened or sharpened by a temperature T (p^(1/T) renormalised, which is the softmax of
+// the logits divided by T; T = 1 is the policy as trained), or its most likely action.
+// Training always samples at T = 1: the policy-gradient losses assume the actions came from p.
+struct ActionChoice {
+  bool most_likely = false;
+  double temperature = 1.0;
+};
+
 // Fills `next` with where each copy's action led (Transition::next_observations) from a
 // same-step-autoreset batch: its observations, with the ended copies' last observations put
 // back in place of their new episodes' first ones.
@@ -72,9 +81,9 @@ class Agent {
   // pipelined actor-learner.
   virtual void learn() {}
 
-  // Evaluation with the most likely action instead of a sample (argmax); agents without a
-  // distribution over actions (random, greedy) ignore it.
-  virtual void set_deterministic(bool /*deterministic*/) {}
+  // Evaluation's action choice (the most likely action, or a sample at a temperature);
+  // agents without a distribution over actions (random, greedy) ignore it.
+  virtual void set_action_choice(const ActionChoice& /*choice*/) {}
 
   // How far training has come, 0 at the start to 1 at the planned last step, told by the
   // training loop before every act(): for schedules such as a learning rate decaying to 0.
