@@ -18,7 +18,7 @@ add_library(svc_agents STATIC
   src/a2c.cc
   src/ppo.cc
   src/on_policy_rollout.cc
-  src/rollout_first_layer.cc
+  src/rollout_layers.cc
   src/bumper_input.cc
   src/reinforce.cc
   src/returns.cc

@@ -51,10 +51,10 @@ void A2c::update() {
         // The bootstrap values first: a forward pass keeps its input for backward(), so the
         // training pass must be the critic's last before it.
         next_values = rollout_.next_values(critic_);
-        values = rollout_pass(critic_, critic_first_, nn::Mode::kTrain);
+        values = rollout_pass(critic_, critic_layers_, nn::Mode::kTrain);
       },
       [&] {
-        logits = rollout_pass(actor_, actor_first_, nn::Mode::kTrain);
+        logits = rollout_pass(actor_, actor_layers_, nn::Mode::kTrain);
         for (int k = 0; k < n; ++k) shaping_.apply(logits, k, static_cast<std::size_t>(k));
       });
   const Advantages a = estimate_advantages(

@@ -72,10 +72,14 @@ void OnPolicyActorCritic::act(const Observations& observations, std::span<std::u
   // The step this is, unless the rollout is complete (then it is the next one's first, acted
   // on with the weights before the update and computed again after it).
   const int step = rollout_.steps();
-  if (training_ && reuse_acting_pass_ && step < n_steps_ && actor_.first_layer_by_columns()) {
-    const nn::Matrix first = actor_.forward_first(acting_, 0, acting_.cols());
-    actor_first_.set(step, n_steps_, acting_.cols(), first);
-    logits = actor_.forward_rest(acting_, first, nn::Mode::kInference);
+  const int depth = training_ && reuse_acting_pass_ && step < n_steps_
+                        ? actor_.layers_by_columns(acting_.cols())
+                        : 0;
+  if (depth > 0) {
+    const std::vector<nn::Matrix> leading =
+        actor_.forward_leading(acting_, 0, acting_.cols(), depth);
+    actor_layers_.set(step, n_steps_, acting_.cols(), leading);
+    logits = actor_.forward_rest(acting_, leading, nn::Mode::kInference);
   } else {
     logits = actor_.forward(acting_, nn::Mode::kInference);
   }
@@ -115,25 +119,27 @@ Transition OnPolicyActorCritic::shaped(const Transition& t) {
 void OnPolicyActorCritic::learn() {
   if (!training_) return;
   if (rollout_.steps() < n_steps_) {
-    // While the server steps: the critic's first layer on the steps observed so far. (On
-    // the side thread it lengthened the round trip more than it saved: that core is the
-    // server's while it steps.)
-    if (critic_.first_layer_by_columns())
-      critic_first_.fill(critic_, rollout_.states(), rollout_.steps(), n_steps_, rollout_.copies());
+    // While the server steps: the critic's pass on the steps observed so far. (On the side
+    // thread it lengthened the round trip more than it saved: that core is the server's
+    // while it steps.)
+    if (const int depth = critic_.layers_by_columns(rollout_.copies()); depth > 0)
+      critic_layers_.fill(critic_, rollout_.states(), rollout_.steps(), n_steps_, rollout_.copies(),
+                          depth);
     return;
   }
   update();
   rollout_.clear();
-  actor_first_.clear();
-  critic_first_.clear();
+  actor_layers_.clear();
+  critic_layers_.clear();
 }
 
-nn::Matrix OnPolicyActorCritic::rollout_pass(nn::Sequential& net, RolloutFirstLayer& first,
+nn::Matrix OnPolicyActorCritic::rollout_pass(nn::Sequential& net, RolloutLayers& layers,
                                              nn::Mode mode) {
   const nn::SparseBatch& states = rollout_.states();
-  if (!net.first_layer_by_columns()) return net.forward(states, mode);
-  first.fill(net, states, rollout_.steps(), n_steps_, rollout_.copies());
-  return net.forward_rest(states, first.output(), mode);
+  const int depth = net.layers_by_columns(rollout_.copies());
+  if (depth == 0) return net.forward(states, mode);
+  layers.fill(net, states, rollout_.steps(), n_steps_, rollout_.copies(), depth);
+  return net.forward_rest(states, layers.outputs(), mode);
 }
 
 std::vector<nn::Parameter> OnPolicyActorCritic::parameters() {
@@ -179,8 +185,8 @@ void OnPolicyActorCritic::save(nn::CheckpointWriter& w) {
 
 void OnPolicyActorCritic::load(const nn::CheckpointReader& r) {
   load_actor_critic(r, actor_, critic_, *optimizer_, rng_, updates_);
-  actor_first_.clear();
-  critic_first_.clear();
+  actor_layers_.clear();
+  critic_layers_.clear();
 }
 
 }  // namespace svc::agent

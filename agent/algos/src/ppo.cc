@@ -70,7 +70,7 @@ void Ppo::update() {
   const int n = rollout_.samples();
   // The critic that the advantages come from is the one before this update: the values of
   // the whole rollout in one pass, and of the observations it bootstraps from.
-  const nn::Matrix v = rollout_pass(critic_, critic_first_, nn::Mode::kInference);
+  const nn::Matrix v = rollout_pass(critic_, critic_layers_, nn::Mode::kInference);
   const std::vector<nn::Scalar> values(v.data(), v.data() + n);
   const std::vector<nn::Scalar> next_values = rollout_.next_values(critic_);
   const Advantages a = estimate_advantages(rollout_.view(values, next_values), gamma_, gae_lambda_);

@@ -17,6 +17,13 @@ Dense::Dense(int inputs, int outputs, Init init, Rng& rng)
 }
 
 Matrix Dense::forward(const Matrix& x, Mode mode) {
+  keep_for_backward(x, mode);  // checks the input's size
+  Matrix y = weight_ * x;
+  y.colwise() += bias_.col(0);
+  return y;
+}
+
+void Dense::keep_for_backward(const Matrix& x, Mode mode) {
   if (x.rows() != weight_.cols())
     throw std::invalid_argument("dense: input has " + std::to_string(x.rows()) +
                                 " rows, expected " + std::to_string(weight_.cols()));
@@ -26,9 +33,10 @@ Matrix Dense::forward(const Matrix& x, Mode mode) {
     input_.clear();
   else
     input_.save(x);
-  Matrix y = weight_ * x;
-  y.colwise() += bias_.col(0);
-  return y;
+}
+
+bool Dense::column_wise(int columns) const {
+  return columns > 0 && columns % 4 == 0 && weight_.rows() + weight_.cols() + columns >= 20;
 }
 
 namespace {

@@ -5,11 +5,15 @@
 namespace svc::nn {
 
 Matrix ReLU::forward(const Matrix& x, Mode mode) {
+  keep_for_backward(x, mode);
+  return x.cwiseMax(Scalar(0));
+}
+
+void ReLU::keep_for_backward(const Matrix& x, Mode mode) {
   if (mode == Mode::kInference)
     input_.clear();
   else
     input_.save(x);
-  return x.cwiseMax(Scalar(0));
 }
 
 Matrix ReLU::backward(const Matrix& grad_out, bool need_input_grad) {

@@ -21,31 +21,63 @@ Matrix Sequential::forward(const SparseBatch& x, Mode mode) {
   return h;
 }
 
-bool Sequential::first_layer_by_columns() const {
-  return !layers_.empty() && dynamic_cast<const Dense*>(layers_.front().get()) != nullptr;
-}
-
 namespace {
 
+Dense* first_dense_or_null(const std::vector<std::unique_ptr<Layer>>& layers) {
+  return layers.empty() ? nullptr : dynamic_cast<Dense*>(layers.front().get());
+}
+
 Dense& first_dense(const std::vector<std::unique_ptr<Layer>>& layers) {
-  auto* dense = layers.empty() ? nullptr : dynamic_cast<Dense*>(layers.front().get());
+  Dense* dense = first_dense_or_null(layers);
   if (!dense) throw std::logic_error("sequential: the first layer is not a dense layer");
   return *dense;
 }
 
 }  // namespace
 
+int Sequential::layers_by_columns(int columns) const {
+  if (!first_dense_or_null(layers_) || columns < 1) return 0;
+  std::size_t depth = 1;
+  while (depth < layers_.size() && layers_[depth]->column_wise(columns)) ++depth;
+  return static_cast<int>(depth);
+}
+
 Matrix Sequential::forward_first(const SparseBatch& x, int first, int count) const {
   return first_dense(layers_).forward_columns(x, first, count);
 }
 
-Matrix Sequential::forward_rest(const SparseBatch& x, const Matrix& first_output, Mode mode) {
+std::vector<Matrix> Sequential::forward_leading(const SparseBatch& x, int first, int count,
+                                                int depth) {
+  if (depth < 1 || depth > layers_by_columns(count))
+    throw std::logic_error("sequential: " + std::to_string(depth) +
+                           " layers do not give the same bits " + std::to_string(count) +
+                           " columns at a time");
+  std::vector<Matrix> out;
+  out.reserve(static_cast<std::size_t>(depth));
+  out.push_back(forward_first(x, first, count));
+  for (std::size_t i = 1; i < static_cast<std::size_t>(depth); ++i)
+    out.push_back(layers_[i]->forward(out.back(), Mode::kInference));
+  return out;
+}
+
+Matrix Sequential::forward_rest(const SparseBatch& x, std::span<const Matrix> leading, Mode mode) {
   Dense& dense = first_dense(layers_);
-  if (first_output.cols() != x.cols() || first_output.rows() != dense.weight().rows())
+  const std::size_t depth = leading.size();
+  if (depth < 1 || depth > layers_.size())
+    throw std::invalid_argument("sequential: no leading layer's output, or too many");
+  if (leading[0].rows() != dense.weight().rows())
     throw std::invalid_argument("sequential: the first layer's output does not fit the batch");
+  for (std::size_t i = 0; i < depth; ++i) {
+    if (leading[i].cols() != x.cols())
+      throw std::invalid_argument("sequential: a leading layer's output does not fit the batch");
+    if (i > 0 &&
+        leading[i].rows() != layers_[i]->output_size(static_cast<int>(leading[i - 1].rows())))
+      throw std::invalid_argument("sequential: a leading layer's output has the wrong size");
+  }
   dense.keep_for_backward(x, mode);
-  Matrix h = first_output;
-  for (std::size_t i = 1; i < layers_.size(); ++i) h = layers_[i]->forward(h, mode);
+  for (std::size_t i = 1; i < depth; ++i) layers_[i]->keep_for_backward(leading[i - 1], mode);
+  Matrix h = leading[depth - 1];
+  for (std::size_t i = depth; i < layers_.size(); ++i) h = layers_[i]->forward(h, mode);
   return h;
 }
 

@@ -153,7 +153,7 @@ TEST_CASE("A pass in two parts - the first layer column by column, then the rest
   Rng rng(8), same(8);
   Sequential whole = make_mlp(7, {8, 5}, 3, rng);
   Sequential parts = make_mlp(7, {8, 5}, 3, same);  // the same weights
-  REQUIRE(parts.first_layer_by_columns());
+  REQUIRE(parts.layers_by_columns(1) == 2);  // the first and its ReLU; the next Dense needs 4s
   SparseBatch x = example();
   x.append(example());  // six columns
   // The first layer's columns computed apart and out of order, as a learner gathers them.
@@ -181,6 +181,6 @@ TEST_CASE("A pass in two parts - the first layer column by column, then the rest
   REQUIRE_THROWS_AS(parts.forward_first(x, 5, 2), std::out_of_range);
   REQUIRE_THROWS_AS(parts.forward_rest(x, first.leftCols(5), Mode::kTrain), std::invalid_argument);
   Sequential split = make_split_mlp(7, 4, 8, 2, {5}, 3, rng, 1.0);
-  REQUIRE_FALSE(split.first_layer_by_columns());
+  REQUIRE(split.layers_by_columns(4) == 0);
   REQUIRE_THROWS_AS(split.forward_first(x, 0, 1), std::logic_error);
 }

@@ -28,7 +28,7 @@
 #include "svc/agent/learner.h"
 #include "svc/agent/on_policy_rollout.h"
 #include "svc/agent/registry.h"
-#include "svc/agent/rollout_first_layer.h"
+#include "svc/agent/rollout_layers.h"
 #include "svc/agent/side_thread.h"
 #include "svc/nn/optimizer.h"
 #include "svc/nn/rng.h"
@@ -84,10 +84,10 @@ class OnPolicyActorCritic : public Learner {
   // clipped to max_grad_norm, and one more update counted; the actor's part and the
   // critic's side by side, with the same results as one pass over the list.
   void clip_and_step();
-  // net.forward(rollout_.states(), mode), its first layer from `first`'s steps (the ones not
-  // there yet computed now): the critic's, filled while the server steps; the actor's, kept
-  // from act() when reuse_acting_pass_. Bit for bit the pass over the whole rollout.
-  nn::Matrix rollout_pass(nn::Sequential& net, RolloutFirstLayer& first, nn::Mode mode);
+  // net.forward(rollout_.states(), mode), its leading layers from `layers`' steps (the ones
+  // not there yet computed now): the critic's, filled while the server steps; the actor's,
+  // kept from act() when reuse_acting_pass_. Bit for bit the pass over the whole rollout.
+  nn::Matrix rollout_pass(nn::Sequential& net, RolloutLayers& layers, nn::Mode mode);
 
   int n_steps_, policy_actions_ = 4;
   double gamma_, gae_lambda_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
@@ -96,7 +96,7 @@ class OnPolicyActorCritic : public Learner {
   FeatureSpec features_;
   OnPolicyRollout rollout_;
   ActionShaping shaping_;
-  RolloutFirstLayer actor_first_, critic_first_;
+  RolloutLayers actor_layers_, critic_layers_;
   // act()'s actor pass is the update's on the same inputs (a2c: one update a rollout, with
   // the weights that acted on all its steps but the first); ppo's minibatches are not.
   bool reuse_acting_pass_ = false;

@@ -23,6 +23,12 @@ class Dense : public Layer {
   // What backward() needs of the sparse input `x`, as forward(x, mode) keeps it (nothing in
   // kInference).
   void keep_for_backward(const SparseBatch& x, Mode mode);
+  // The same of a dense input.
+  void keep_for_backward(const Matrix& x, Mode mode) override;
+  // On dense input Eigen's product works on panels of 4 columns, each output column summed
+  // in the same order in any batch split at a multiple of 4; a product this small
+  // (rows + inner + columns < 20, EIGEN_GEMM_TO_COEFFBASED_THRESHOLD) takes another path.
+  bool column_wise(int columns) const override;
   Matrix backward(const Matrix& grad_out, bool need_input_grad = true) override;
   std::vector<Parameter> parameters() override;
   std::string describe() const override;

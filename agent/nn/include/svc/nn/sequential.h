@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -27,16 +28,27 @@ class Sequential {
   Matrix forward(const Matrix& x, Mode mode);
   // The first layer must take sparse input (Dense); backward() then gives no input gradient.
   Matrix forward(const SparseBatch& x, Mode mode);
-  // A forward pass over a sparse batch in two parts, for a learner that computes the first
-  // layer of a rollout's samples step by step while the server steps and trains on them all
-  // at once. Both need a Dense first layer (first_layer_by_columns()), whose output column
-  // does not depend on the batch it is computed in. forward_first: the first layer's output
-  // for columns [first, first + count) of `x`, keeping nothing. forward_rest: forward(x,
-  // mode) given the first layer's output of all of x's columns (forward_first's, put
-  // together): the same result, bit for bit, and the same state kept for backward().
-  bool first_layer_by_columns() const;
+  // A forward pass over a sparse batch in two parts, for a learner that computes a rollout's
+  // leading layers step by step (act()'s pass, or while the server steps) and trains on all
+  // its steps at once; the same bits as forward() over the whole rollout.
+  //
+  // layers_by_columns(columns): how many leading layers give a column's output with the same
+  // bits whether computed `columns` at a time or in the whole batch: 0 unless the first
+  // layer is Dense (on sparse input it sums each column on its own), then the first and
+  // every next layer that is column_wise(columns) (Dense on batches split at multiples of 4
+  // columns, ReLU). forward_first: the first layer's output for columns [first, first +
+  // count) of `x`, keeping nothing. forward_leading: the outputs of the first `depth`
+  // layers for those columns, each layer keeping nothing (as forward() in kInference).
+  // forward_rest: forward(x, mode) given the leading layers' outputs on all of x's columns
+  // (forward_leading's, put together): the same result and the same state kept for
+  // backward().
+  int layers_by_columns(int columns) const;
   Matrix forward_first(const SparseBatch& x, int first, int count) const;
-  Matrix forward_rest(const SparseBatch& x, const Matrix& first_output, Mode mode);
+  std::vector<Matrix> forward_leading(const SparseBatch& x, int first, int count, int depth);
+  Matrix forward_rest(const SparseBatch& x, std::span<const Matrix> leading, Mode mode);
+  Matrix forward_rest(const SparseBatch& x, const Matrix& first_output, Mode mode) {
+    return forward_rest(x, std::span<const Matrix>(&first_output, 1), mode);
+  }
   Matrix backward(const Matrix& grad_out, bool need_input_grad = true);
   std::vector<Parameter> parameters();
   void zero_grad();
