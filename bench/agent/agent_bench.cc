@@ -19,9 +19,9 @@
 // 16 copies from N runs taken in turn with it (the median; run_pairs below).
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -188,12 +188,14 @@ int main(int argc, char** argv) {
   std::string server = SVC_SERVER_BINARY;
   std::vector<std::string> only;
   int pairs = 0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--pairs")) pairs = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--server")) server = argv[i + 1];
-    if (!std::strcmp(argv[i], "--only")) only.push_back(argv[i + 1]);
-  }
+  CLI::App app{"agent_bench: each agent's training rate against a local svc-server"};
+  app.add_option("--seconds", seconds, "each run's length")->check(CLI::PositiveNumber);
+  app.add_option("--server", server, "the svc-server binary to start")->check(CLI::ExistingFile);
+  app.add_option("--only", only, "run only the lines whose label starts with NAME (repeatable)")
+      ->take_all();
+  app.add_option("--pairs", pairs, "each learner's share of the random walk from N runs in turn")
+      ->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
   svc::testing::ServerProcess process(server, {"--log-level", "warn"});
   std::map<std::string, double> json;
   for (const std::string algo : {"random", "a2c", "ppo", "reinforce", "svc-a2c"}) {

@@ -7,9 +7,9 @@
 //   checkpoint_bench [--repeats N] [--dir FOLDER] [--server PATH]
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -32,11 +32,11 @@ double ms_since(Clock::time_point t) {
 int main(int argc, char** argv) {
   int repeats = 5;
   std::string server = SVC_SERVER_BINARY, dir = std::filesystem::temp_directory_path().string();
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--dir")) dir = argv[i + 1];
-    if (!std::strcmp(argv[i], "--server")) server = argv[i + 1];
-  }
+  CLI::App app{"checkpoint_bench: each learner's checkpoint size, save and load times"};
+  app.add_option("--repeats", repeats, "saves and loads a case")->check(CLI::Range(1, 100000));
+  app.add_option("--dir", dir, "where the checkpoints are written")->check(CLI::ExistingDirectory);
+  app.add_option("--server", server, "the svc-server binary to start")->check(CLI::ExistingFile);
+  CLI11_PARSE(app, argc, argv);
   svc::testing::ServerProcess process(server, {"--log-level", "warn"});
   svc::Client client(process.endpoint());
   svc::v1::EnvConfig config;

@@ -8,9 +8,9 @@
 //   nn_bench [--seconds S]
 #include <time.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <map>
 #include <string>
 
@@ -59,8 +59,9 @@ double ns_per_sample(F f, int batch, double seconds) {
 
 int main(int argc, char** argv) {
   double seconds = 1.0;
-  for (int i = 1; i + 1 < argc; i += 2)
-    if (!std::strcmp(argv[i], "--seconds")) seconds = std::atof(argv[i + 1]);
+  CLI::App app{"nn_bench: the sparse first layer's forward and backward, per sample"};
+  app.add_option("--seconds", seconds, "each case's CPU time")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
   Rng rng(1);
   std::map<std::string, double> json;
   for (int outputs : {256, 512}) {
