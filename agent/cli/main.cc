@@ -90,7 +90,7 @@ void add_common(CLI::App& cmd, svc::agent::RunOptions& o, EnvFlags& f) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd.add_option("--set", f.sets, "environment configuration field, name=value (svc.proto names)");
-  cmd.add_option("--param", f.params, "agent hyper-parameter, name=value (see README)");
+  cmd.add_option("--param", f.params, "agent hyper-parameter, name=value (docs/agents.md)");
   auto* cfg = cmd.add_option_group("environment");
   cfg->add_option("--height", f.height, "grid height in cells");
   cfg->add_option("--width", f.width, "grid width in cells");

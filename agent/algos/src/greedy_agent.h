@@ -1,5 +1,5 @@
 // The greedy planner (agent/planner) as an Agent: one planner per copy, forgetting its map
-// when the copy's episode ends. Built only when svc_planner exists.
+// when the copy's episode ends.
 #pragma once
 
 #include <vector>

@@ -1,6 +1,7 @@
-// The --algo names of svc-agent and how to make each agent. Built-in agents are registered
-// by register_builtin_agents(); another component (the greedy planner) adds its own with
-// add(), so the program needs no change to offer a new agent.
+// The --algo names of svc-agent and how to make each agent. The built-in agents are
+// registered by register_builtin_agents() (builtin_agents.cc); a new agent is one add() there,
+// and neither svc-agent nor the tests that train and evaluate every registered agent need
+// another change to offer it (docs/agents.md, "Adding an agent").
 #pragma once
 
 #include <cstdint>
@@ -43,7 +44,7 @@ class Registry {
   std::map<std::string, Entry> entries_;
 };
 
-// random, reinforce, svc-a2c, a2c, ppo (and greedy when the planner is built).
+// random, reinforce, svc-a2c, a2c, ppo, compass, greedy.
 void register_builtin_agents(Registry& registry);
 
 }  // namespace svc::agent
