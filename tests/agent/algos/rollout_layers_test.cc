@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "nn/gradient_check.h"
 #include "svc/nn/mlp.h"
 
 using namespace svc;
@@ -40,17 +41,7 @@ void require_gathered_is_whole(int inputs, std::vector<int> hidden, int outputs,
   const nn::Matrix expected = whole.forward(x, nn::Mode::kTrain);
   REQUIRE(parts.forward_rest(x, layers.outputs(), nn::Mode::kTrain) == expected);
 
-  nn::Matrix g(outputs, x.cols());
-  for (Eigen::Index i = 0; i < g.size(); ++i) g.data()[i] = static_cast<nn::Scalar>(grads.normal());
-  whole.zero_grad();
-  parts.zero_grad();
-  whole.backward(g, false);
-  parts.backward(g, false);
-  const auto a = whole.parameters(), b = parts.parameters();
-  for (std::size_t p = 0; p < a.size(); ++p) {
-    CAPTURE(a[p].name);
-    REQUIRE(*a[p].grad == *b[p].grad);
-  }
+  nn::test::require_same_gradients(whole, parts, nn::test::random_matrix(outputs, x.cols(), grads));
 }
 
 }  // namespace

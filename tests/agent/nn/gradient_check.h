@@ -1,4 +1,5 @@
-// Central finite differences against an analytic gradient, element by element.
+// Gradient checks for the network tests: central finite differences against an analytic
+// gradient, element by element; and two networks' gradients, bit for bit.
 #pragma once
 
 #include <catch2/catch.hpp>
@@ -8,6 +9,7 @@
 
 #include "svc/nn/rng.h"
 #include "svc/nn/scalar.h"
+#include "svc/nn/sequential.h"
 
 namespace svc::nn::test {
 
@@ -40,6 +42,21 @@ inline void check_gradient(const std::string& what, Matrix& x, const Matrix& ana
         std::abs(numeric - exact) / std::max(1.0, std::abs(numeric) + std::abs(exact));
     INFO(what << " element " << i << ": numeric " << numeric << " analytic " << exact);
     REQUIRE(err < tolerance);
+  }
+}
+
+// Two networks of the same weights, each after its own forward pass over the same batch:
+// backward(grad_out) from zeroed gradients gives both every parameter gradient bit for bit.
+inline void require_same_gradients(Sequential& a, Sequential& b, const Matrix& grad_out) {
+  a.zero_grad();
+  b.zero_grad();
+  a.backward(grad_out, false);
+  b.backward(grad_out, false);
+  const auto pa = a.parameters(), pb = b.parameters();
+  REQUIRE(pa.size() == pb.size());
+  for (std::size_t p = 0; p < pa.size(); ++p) {
+    CAPTURE(pa[p].name);
+    REQUIRE(*pa[p].grad == *pb[p].grad);
   }
 }
 

@@ -165,15 +165,7 @@ TEST_CASE("A pass in two parts - the first layer column by column, then the rest
   REQUIRE(got == expected);  // bit for bit
 
   const Matrix g = random_matrix(3, 6, rng);
-  whole.zero_grad();
-  parts.zero_grad();
-  whole.backward(g, false);
-  parts.backward(g, false);
-  const auto a = whole.parameters(), b = parts.parameters();
-  for (std::size_t p = 0; p < a.size(); ++p) {
-    CAPTURE(a[p].name);
-    REQUIRE(*a[p].grad == *b[p].grad);
-  }
+  svc::nn::test::require_same_gradients(whole, parts, g);
   // An inference pass keeps nothing for a backward pass, as forward() in kInference.
   REQUIRE(parts.forward_rest(x, first, Mode::kInference) == whole.forward(x, Mode::kInference));
   REQUIRE_THROWS_AS(parts.backward(g, false), std::logic_error);
