@@ -27,6 +27,7 @@ import math
 import operator
 import os
 import sys
+import threading
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
@@ -293,9 +294,23 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
     kinds, rows = _metric_tables(_MAX_FIELD)
     numbers.metric_kinds[:] = kinds.tolist()
     numbers.metric_rows[:] = rows.tolist()
-    out = (ctypes.c_uint64 * _OUT_COUNT)()
-    # Everything but the frame and the block is the same on every call: made once.
-    numbers_ref, out_ref = ctypes.byref(numbers), ctypes.byref(out)
+    # The out array the call writes the offsets into: one per thread. The call itself holds
+    # the GIL (PyDLL), but another thread may run between its return and the slice that
+    # reads the offsets, and would overwrite a shared array there.
+    per_thread = threading.local()
+    out_type = ctypes.c_uint64 * _OUT_COUNT
+
+    def thread_out() -> Tuple[Any, Any]:
+        try:
+            return per_thread.out
+        except AttributeError:
+            out = out_type()
+            per_thread.out = out, ctypes.byref(out)
+            return per_thread.out
+
+    # Everything but the frame, the block and the out array is the same on every call: made
+    # once.
+    numbers_ref = ctypes.byref(numbers)
     layouts: Dict[Tuple[int, ...], _ShapeLayout] = {}
     byref, from_buffer = ctypes.byref, ctypes.c_char.from_buffer
     empty, ndarray = np.empty, np.ndarray
@@ -321,10 +336,13 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
             data = byref(from_buffer(frame))
         except (TypeError, ValueError):  # read-only or empty: the Python path reads it
             return None
+        out, out_ref = thread_out()
+        need = 0
         while True:
             # One block for all of a reply's decoded arrays: one allocation, and every
             # array handed out is a view of a block of its own reply (never overwritten).
-            capacity = layout.capacity
+            # The shape's capacity only grows, whichever thread's reply needed more.
+            capacity = max(layout.capacity, need)
             if capacity > _C_INT_MAX:
                 return None
             block = empty(capacity or 1, uint8)
@@ -332,7 +350,8 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
                           byref(from_buffer(block)), capacity, out_ref)
             if status != _REPLY_BLOCK_TOO_SMALL:
                 break
-            layout.capacity = out[_OUT_BLOCK_SIZE]
+            need = out[_OUT_BLOCK_SIZE]
+            layout.capacity = max(layout.capacity, need)
         if status == _REPLY_DECLINED:
             return None
         # A slice: one list in one call (unpacking the ctypes array itself costs 4x more).
@@ -363,7 +382,7 @@ def _reply_reader(read: Any) -> Optional[ReplyReader]:
                              final_observations, final_infos)
         return head, (batch, bool(seeds_applied))
 
-    read_reply.keep = (numbers, out)  # type: ignore[attr-defined]  # alive with it
+    read_reply.keep = numbers  # type: ignore[attr-defined]  # alive with it
     return read_reply
 
 
@@ -376,8 +395,9 @@ def _load_compiled() -> Tuple[Optional[InfosReader], Optional[ReplyReader]]:
         return None, None
     try:
         # PyDLL: called with the GIL held (a few microseconds of C that never calls back
-        # into Python), so the one preallocated out array of read_reply is never written by
-        # two threads at once, and no GIL release and re-acquire is paid on every call.
+        # into Python), so no GIL release and re-acquire is paid on every call. (It does not
+        # keep threads from running between the call and the reading of its out array:
+        # read_reply gives each thread its own.)
         library = ctypes.PyDLL(path)
         read_infos, read_reply = library.svc_read_infos, library.svc_read_reply
     except (OSError, AttributeError):

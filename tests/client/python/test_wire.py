@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import sys
 import threading
 import unittest
 
@@ -272,11 +273,18 @@ class CompiledReplyReaderTest(FastReaderTest):
                     failures.append(len(data))
                     return
 
-        threads = [threading.Thread(target=read_many, args=reply) for reply in replies]
-        for thread in threads:
-            thread.start()
-        for thread in threads:
-            thread.join()
+        # Threads switched as often as the interpreter can, so that one runs between
+        # another's call and its reading of the offsets on every run, not only under load.
+        interval = sys.getswitchinterval()
+        sys.setswitchinterval(1e-6)
+        try:
+            threads = [threading.Thread(target=read_many, args=reply) for reply in replies]
+            for thread in threads:
+                thread.start()
+            for thread in threads:
+                thread.join()
+        finally:
+            sys.setswitchinterval(interval)
         self.assertEqual(failures, [])
 
 
