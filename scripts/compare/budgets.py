@@ -1,19 +1,27 @@
 """How a learner trains in the comparison: its budget (steps, copies, hyper-parameters, extra
 environment settings) and, optionally, a curriculum of map sizes run one after the other."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 
 @dataclass(frozen=True)
 class Stage:
     """One training run of a curriculum: `steps` environment steps (all copies together) on
-    height x width maps; every other environment setting is the task's."""
+    height x width maps; every other environment setting is the task's. `params`: `--param
+    name=value` for this stage's training only, given after the budget's (so a name in both
+    takes the stage's value). A resumed run keeps its checkpoint's parameters, so a name set
+    here holds in the later stages too unless the budget or a later stage sets it again."""
     height: int
     width: int
     steps: int
+    params: tuple = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "params", tuple(self.params))
 
     def __str__(self):
-        return f"{self.height}x{self.width} {self.steps} steps"
+        extra = f" ({' '.join(self.params)})" if self.params else ""
+        return f"{self.height}x{self.width} {self.steps} steps{extra}"
 
 
 @dataclass(frozen=True)
@@ -77,6 +85,6 @@ def plan(budget, height, width, train_steps=None, envs=None, stages=None):
         chosen = (Stage(height, width, budget.total_steps),)
     if train_steps:
         total = sum(s.steps for s in chosen)
-        chosen = tuple(Stage(s.height, s.width, max(copies, round(train_steps * s.steps / total)))
+        chosen = tuple(replace(s, steps=max(copies, round(train_steps * s.steps / total)))
                        for s in chosen)
     return list(chosen), copies

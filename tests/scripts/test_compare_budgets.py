@@ -78,6 +78,25 @@ class Plans(unittest.TestCase):
         # --curriculum none: the whole budget on the evaluation's maps.
         self.assertEqual(plan(budget, 50, 60, stages=())[0], [Stage(50, 60, 4000)])
 
+    def test_a_stages_own_parameters_come_after_the_budgets_and_survive_scaling(self):
+        budget = Budget(stages=[Stage(16, 16, 1000), Stage(32, 32, 3000, ["ent_coef=0.01"])],
+                        envs=16, params=["ent_coef=0.02", "n_steps=16"])
+        scaled = plan(budget, 100, 100, train_steps=400)[0]
+        self.assertEqual(scaled, [Stage(16, 16, 100), Stage(32, 32, 300, ("ent_coef=0.01",))])
+        self.assertEqual(str(scaled[1]), "32x32 300 steps (ent_coef=0.01)")
+        script = load_script_table()
+        args = script.parse_args(["--task", "full", "--agents", "a2c", "--out",
+                                  tempfile.gettempdir()])
+        training = script.Training("a2c", budget, args, "svc-agent", ["tcp://127.0.0.1:1"],
+                                   tempfile.gettempdir(), 1)
+        first, last = (t.command for t in training.tasks)
+        self.assertEqual(values(first, "--param"), ["ent_coef=0.02", "n_steps=16"])
+        # svc-agent takes the last value a name is given: the stage's.
+        self.assertEqual(values(last, "--param"), ["ent_coef=0.02", "n_steps=16",
+                                                   "ent_coef=0.01"])
+        settings = script.result_settings(args, [training])["trainings"]["a2c"]["stages"]
+        self.assertEqual(settings, [[16, 16, 1000], [32, 32, 3000, ["ent_coef=0.01"]]])
+
     def test_curriculum_text(self):
         self.assertEqual(parse_curriculum("8x8:100, 12x16:200"),
                          (Stage(8, 8, 100), Stage(12, 16, 200)))
