@@ -161,17 +161,19 @@ TEST_CASE("A pass in two parts - the first layer column by column, then the rest
   for (int j : {3, 0, 5, 1, 4, 2}) first.col(j) = parts.forward_first(x, j, 1);
   first.middleCols(2, 3) = parts.forward_first(x, 2, 3);
   const Matrix expected = whole.forward(x, Mode::kTrain);
-  const Matrix got = parts.forward_rest(x, first, Mode::kTrain);
+  const Matrix got = parts.forward_rest(x, {&first, 1}, Mode::kTrain);
   REQUIRE(got == expected);  // bit for bit
 
   const Matrix g = random_matrix(3, 6, rng);
   svc::nn::test::require_same_gradients(whole, parts, g);
   // An inference pass keeps nothing for a backward pass, as forward() in kInference.
-  REQUIRE(parts.forward_rest(x, first, Mode::kInference) == whole.forward(x, Mode::kInference));
+  REQUIRE(parts.forward_rest(x, {&first, 1}, Mode::kInference) ==
+          whole.forward(x, Mode::kInference));
   REQUIRE_THROWS_AS(parts.backward(g, false), std::logic_error);
 
   REQUIRE_THROWS_AS(parts.forward_first(x, 5, 2), std::out_of_range);
-  REQUIRE_THROWS_AS(parts.forward_rest(x, first.leftCols(5), Mode::kTrain), std::invalid_argument);
+  const Matrix narrow = first.leftCols(5);
+  REQUIRE_THROWS_AS(parts.forward_rest(x, {&narrow, 1}, Mode::kTrain), std::invalid_argument);
   Sequential split = make_split_mlp(7, 4, 8, 2, {5}, 3, rng, 1.0);
   REQUIRE(split.layers_by_columns(4) == 0);
   REQUIRE_THROWS_AS(split.forward_first(x, 0, 1), std::logic_error);

@@ -46,9 +46,6 @@ class Sequential {
   Matrix forward_first(const SparseBatch& x, int first, int count) const;
   std::vector<Matrix> forward_leading(const SparseBatch& x, int first, int count, int depth);
   Matrix forward_rest(const SparseBatch& x, std::span<const Matrix> leading, Mode mode);
-  Matrix forward_rest(const SparseBatch& x, const Matrix& first_output, Mode mode) {
-    return forward_rest(x, std::span<const Matrix>(&first_output, 1), mode);
-  }
   Matrix backward(const Matrix& grad_out, bool need_input_grad = true);
   std::vector<Parameter> parameters();
   void zero_grad();
