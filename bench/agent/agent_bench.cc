@@ -9,7 +9,7 @@
 // measured after 2000 steps (svc-a2c's warmup), by resuming their checkpoint.
 // Prints one line per run, then one JSON object (the 16-copy figures as the headline).
 // a2c, ppo and reinforce train with the parameters scripts/compare_agents gives them (its
-// LEARNERS row: a2c's A2C_PARAMS, the defaults for reinforce and ppo), so the figures are
+// LEARNERS row: a2c's A2C_HORIZON_PARAMS, the defaults for reinforce and ppo), so the figures are
 // those of the trainings the comparison runs, not of lighter settings.
 //
 //   agent_bench [--seconds S] [--server PATH] [--only NAME]... [--pairs N]
@@ -34,10 +34,14 @@
 
 namespace {
 
-// scripts/compare_agents' A2C_PARAMS (the horizon task's a2c row): keep the two in step.
+// scripts/compare_agents' A2C_HORIZON_PARAMS (the horizon task's a2c row): keep the two in
+// step.
+const std::vector<std::string> kA2cHorizonRow = {"n_steps=16", "gae_lambda=0.95", "ent_coef=0.02",
+                                                 "lr_decay=1", "update_lag=1"};
+
 void set_learners_row(const std::string& algo, svc::agent::Parameters& p) {
   if (algo == "a2c")
-    for (const char* a : {"n_steps=16", "gae_lambda=0.95", "ent_coef=0.02", "lr_decay=1"}) p.set(a);
+    for (const auto& a : kA2cHorizonRow) p.set(a);
 }
 
 bool selected(const std::vector<std::string>& only, const std::string& label) {
@@ -71,7 +75,7 @@ void set_task(const Task& task, const std::string& algo, svc::agent::RunOptions&
   if (!task.full) {
     o.config.set_max_steps(1000);
     o.config.set_collision(svc::v1::COLLISION_BUMP);
-    if (algo == "a2c") row = {"n_steps=16", "gae_lambda=0.95", "ent_coef=0.02", "lr_decay=1"};
+    if (algo == "a2c") row = kA2cHorizonRow;
     if (algo == "svc-a2c") row = svc_a2c;
   } else {
     o.config.set_observation(svc::v1::OBSERVATION_MODE_MEMORY);

@@ -42,7 +42,9 @@ A2c::A2c(AgentOptions& o)
 }
 
 void A2c::update() {
-  const int n = rollout_.samples();
+  const OnPolicyRollout& rollout = update_rollout();
+  const ActionShaping& shaping = update_shaping();
+  const int n = rollout.samples();
   clear_gradients();
   std::vector<nn::Scalar> next_values;
   nn::Matrix values, logits;
@@ -50,29 +52,29 @@ void A2c::update() {
       [&] {
         // The bootstrap values first: a forward pass keeps its input for backward(), so the
         // training pass must be the critic's last before it.
-        next_values = rollout_.next_values(critic_);
+        next_values = rollout.next_values(critic_);
         values = rollout_pass(critic_, critic_layers_, nn::Mode::kTrain);
       },
       [&] {
         logits = rollout_pass(actor_, actor_layers_, nn::Mode::kTrain);
-        for (int k = 0; k < n; ++k) shaping_.apply(logits, k, static_cast<std::size_t>(k));
+        for (int k = 0; k < n; ++k) shaping.apply(logits, k, static_cast<std::size_t>(k));
       });
   const Advantages a = estimate_advantages(
-      rollout_.view(std::span<const nn::Scalar>(values.data(), static_cast<std::size_t>(n)),
-                    next_values),
+      rollout.view(std::span<const nn::Scalar>(values.data(), static_cast<std::size_t>(n)),
+                   next_values),
       gamma_, gae_lambda_);
 
   // A forced STOP (walled_in) is no choice of the policy's: no advantage (OnPolicyRollout).
   std::vector<nn::Scalar> advantages = a.advantages;
   for (int k = 0; k < n; ++k)
-    if (rollout_.forced()[static_cast<std::size_t>(k)]) advantages[static_cast<std::size_t>(k)] = 0;
+    if (rollout.forced()[static_cast<std::size_t>(k)]) advantages[static_cast<std::size_t>(k)] = 0;
   side_by_side(
       [&] {
         const auto vf = nn::mse(values, Eigen::Map<const nn::Matrix>(a.returns.data(), 1, n));
         critic_.backward(vf.grad * static_cast<nn::Scalar>(vf_coef_), false);
       },
       [&] {
-        const auto pg = nn::policy_gradient(logits, rollout_.actions(), advantages, ent_coef_);
+        const auto pg = nn::policy_gradient(logits, rollout.actions(), advantages, ent_coef_);
         actor_.backward(pg.grad, false);
       });
   clip_and_step();

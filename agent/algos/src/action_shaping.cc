@@ -45,6 +45,11 @@ void ActionShaping::forget() {
   favoured_.clear();
 }
 
+void ActionShaping::swap_samples(ActionShaping& other) {
+  blocked_.swap(other.blocked_);
+  favoured_.swap(other.favoured_);
+}
+
 void ActionShaping::apply(nn::Matrix& logits, Eigen::Index column, std::size_t sample) const {
   mask_moves(logits, column, blocked_[sample]);
   favour_actions(logits, column, favoured_[sample], prior_);

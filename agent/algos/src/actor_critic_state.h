@@ -7,7 +7,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "svc/checkpoint/v1/checkpoint.pb.h"
 #include "svc/nn/checkpoint.h"
+#include "svc/nn/gradient.h"
 #include "svc/nn/optimizer.h"
 #include "svc/nn/rng.h"
 #include "svc/nn/sequential.h"
@@ -22,26 +24,34 @@ inline std::vector<nn::Parameter> actor_critic_parameters(nn::Sequential& actor,
   return params;
 }
 
+// `acting_actor`: a copy of the actor that acts while the actor learns (update_lag), or none.
 inline void save_actor_critic(nn::CheckpointWriter& w, nn::Sequential& actor,
                               nn::Sequential& critic, const nn::Optimizer& optimizer,
-                              const nn::Rng& rng, std::uint64_t updates) {
+                              const nn::Rng& rng, std::uint64_t updates,
+                              nn::Sequential* acting_actor = nullptr) {
   w.add("actor", actor);
+  if (acting_actor) w.add("acting_actor", *acting_actor);
   w.add("critic", critic);
   w.add("optimizer", optimizer);
   w.add("rng", rng);
   w.set_counter("updates", updates);
 }
 
+// `acting_actor`: restored too when the file has one, else a copy of the restored actor (a
+// checkpoint of a run without the lag).
 inline void load_actor_critic(const nn::CheckpointReader& r, nn::Sequential& actor,
                               nn::Sequential& critic, nn::Optimizer& optimizer, nn::Rng& rng,
-                              std::uint64_t& updates) {
-  nn::Restore(r)
-      .network("actor", actor)
-      .network("critic", critic)
+                              std::uint64_t& updates, nn::Sequential* acting_actor = nullptr) {
+  const bool has_acting = acting_actor && r.message().networks().contains("acting_actor");
+  nn::Restore restore(r);
+  restore.network("actor", actor);
+  if (has_acting) restore.network("acting_actor", *acting_actor);
+  restore.network("critic", critic)
       .optimizer("optimizer", optimizer, actor_critic_parameters(actor, critic))
       .rng("rng", rng)
       .counter("updates", updates)
       .apply();
+  if (acting_actor && !has_acting) nn::copy_values(acting_actor->parameters(), actor.parameters());
 }
 
 }  // namespace svc::agent

@@ -29,6 +29,7 @@ OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOption
                                          const OnPolicyDefaults& d,
                                          std::unique_ptr<nn::Optimizer> optimizer, double prior)
     : n_steps_(o.parameters.integer("n_steps", d.n_steps)),
+      update_lag_(static_cast<int>(o.parameters.integer("update_lag", 0))),
       gamma_(o.parameters.number("gamma", d.gamma)),
       gae_lambda_(o.parameters.number("gae_lambda", d.gae_lambda)),
       vf_coef_(o.parameters.number("vf_coef", d.vf_coef)),
@@ -42,11 +43,16 @@ OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOption
       lr_(o.parameters.number("lr", d.lr)),
       isolation_shaping_(o.parameters.number("isolation_shaping", 0.0)),
       lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
-      optimizer_(std::move(optimizer)) {
+      optimizer_(std::move(optimizer)),
+      lagged_shaping_(shaping_) {
   const std::string name(algorithm);
   if (n_steps_ < 1) throw std::invalid_argument(name + ": n_steps must be at least 1");
   if (gae_lambda_ < 0 || gae_lambda_ > 1)
     throw std::invalid_argument(name + ": gae_lambda must be between 0 and 1");
+  if (update_lag_ < 0 || update_lag_ > 1)
+    throw std::invalid_argument(name +
+                                ": update_lag is 0 (update, then act) or 1 (act on while "
+                                "the last rollout's update runs)");
   if (isolation_shaping_ < 0)
     throw std::invalid_argument(name + ": isolation_shaping must not be negative");
   optimizer_->set_learning_rate(lr_);
@@ -56,10 +62,28 @@ OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOption
   policy_actions_ = policy_actions(o.spec, o.parameters);
   actor_ = make_learner_net(features_, o.parameters, init, policy_actions_, 0.01);
   critic_ = make_learner_net(features_, o.parameters, init, 1, 1.0);
+  if (lagged()) {
+    acting_actor_ = make_learner_net(features_, o.parameters, init, policy_actions_, 0.01);
+    nn::copy_values(acting_actor_.parameters(), actor_.parameters());
+    lagged_lr_ = lr_;
+  }
+}
+
+void OnPolicyActorCritic::join_update_quietly() noexcept {
+  try {
+    join_update();
+  } catch (...) {
+  }
 }
 
 void OnPolicyActorCritic::set_training_progress(double fraction) {
-  if (lr_decay_) optimizer_->set_learning_rate(lr_ * std::clamp(1.0 - fraction, 0.0, 1.0));
+  if (!lr_decay_) return;
+  const double lr = lr_ * std::clamp(1.0 - fraction, 0.0, 1.0);
+  // The optimiser may be stepping on the update thread: the next update begins with it.
+  if (lagged())
+    lagged_lr_ = lr;
+  else
+    optimizer_->set_learning_rate(lr);
 }
 
 nn::Matrix OnPolicyActorCritic::probabilities(const nn::Matrix& logits) {
@@ -68,20 +92,22 @@ nn::Matrix OnPolicyActorCritic::probabilities(const nn::Matrix& logits) {
 
 void OnPolicyActorCritic::act(const Observations& observations, std::span<std::uint8_t> actions) {
   to_sparse_features(observations, features_, acting_, bumper_.sense(observations, features_));
+  if (!training_) join_update();  // evaluated: with all it learned
+  nn::Sequential& actor = lagged() && training_ ? acting_actor_ : actor_;
   nn::Matrix logits;
   // The step this is, unless the rollout is complete (then it is the next one's first, acted
   // on with the weights before the update and computed again after it).
   const int step = rollout_.steps();
-  const int depth = training_ && reuse_acting_pass_ && step < n_steps_
-                        ? actor_.layers_by_columns(acting_.cols())
+  const int depth = training_ && reuse_acting_pass_ && !lagged() && step < n_steps_
+                        ? actor.layers_by_columns(acting_.cols())
                         : 0;
   if (depth > 0) {
     const std::vector<nn::Matrix> leading =
-        actor_.forward_leading(acting_, 0, acting_.cols(), depth);
+        actor.forward_leading(acting_, 0, acting_.cols(), depth);
     actor_layers_.set(step, n_steps_, acting_.cols(), leading);
-    logits = actor_.forward_rest(acting_, leading, nn::Mode::kInference);
+    logits = actor.forward_rest(acting_, leading, nn::Mode::kInference);
   } else {
-    logits = actor_.forward(acting_, nn::Mode::kInference);
+    logits = actor.forward(acting_, nn::Mode::kInference);
   }
   shaping_.act(observations, features_, logits);
   const nn::Matrix p = probabilities(logits);
@@ -121,10 +147,15 @@ void OnPolicyActorCritic::learn() {
   if (rollout_.steps() < n_steps_) {
     // While the server steps: the critic's pass on the steps observed so far. (On the side
     // thread it lengthened the round trip more than it saved: that core is the server's
-    // while it steps.)
+    // while it steps.) Not with update_lag: the update thread is changing the critic.
+    if (lagged()) return;
     if (const int depth = critic_.layers_by_columns(rollout_.copies()); depth > 0)
       critic_layers_.fill(critic_, rollout_.states(), rollout_.steps(), n_steps_, rollout_.copies(),
                           depth);
+    return;
+  }
+  if (lagged()) {
+    start_lagged_update();
     return;
   }
   update();
@@ -135,11 +166,30 @@ void OnPolicyActorCritic::learn() {
 
 nn::Matrix OnPolicyActorCritic::rollout_pass(nn::Sequential& net, RolloutLayers& layers,
                                              nn::Mode mode) {
-  const nn::SparseBatch& states = rollout_.states();
-  const int depth = net.layers_by_columns(rollout_.copies());
+  const nn::SparseBatch& states = update_rollout().states();
+  const int depth = lagged() ? 0 : net.layers_by_columns(rollout_.copies());
   if (depth == 0) return net.forward(states, mode);
   layers.fill(net, states, rollout_.steps(), n_steps_, rollout_.copies(), depth);
   return net.forward_rest(states, layers.outputs(), mode);
+}
+
+void OnPolicyActorCritic::join_update() {
+  if (!update_in_flight_) return;
+  update_in_flight_ = false;
+  update_thread_.wait();
+  updates_ += lagged_updates_;
+  lagged_updates_ = 0;
+}
+
+void OnPolicyActorCritic::start_lagged_update() {
+  join_update();
+  nn::copy_values(acting_actor_.parameters(), actor_.parameters());
+  std::swap(rollout_, lagged_rollout_);
+  rollout_.clear();
+  shaping_.swap_samples(lagged_shaping_);
+  if (lr_decay_) optimizer_->set_learning_rate(lagged_lr_);
+  update_in_flight_ = true;
+  update_thread_.start([this] { update(); });
 }
 
 std::vector<nn::Parameter> OnPolicyActorCritic::parameters() {
@@ -156,6 +206,13 @@ void OnPolicyActorCritic::clear_gradients() {
 
 void OnPolicyActorCritic::side_by_side(const std::function<void()>& critic,
                                        const std::function<void()>& actor) {
+  // A lagged update has the update thread to itself: the two cores are the acting thread's
+  // and the server's as much as its own, and a third busy thread cost 10-15 % (measured).
+  if (lagged()) {
+    critic();
+    actor();
+    return;
+  }
   side_.run(critic, actor);
 }
 
@@ -168,23 +225,27 @@ void OnPolicyActorCritic::clip_and_step() {
     for (std::size_t i = first; i < last; ++i)
       squares[i] = static_cast<double>(params[i].grad->squaredNorm());
   };
-  side_.run([&] { square(split, params.size()); }, [&] { square(0, split); });
+  side_by_side([&] { square(split, params.size()); }, [&] { square(0, split); });
   double sq = 0.0;
   for (const double s : squares) sq += s;
   const nn::Scalar scale = nn::clip_scale(std::sqrt(sq), max_grad_norm_);
   optimizer_->begin_step(params);
-  side_.run([&] { optimizer_->step_part(params, split, params.size(), scale); },
-            [&] { optimizer_->step_part(params, 0, split, scale); });
+  side_by_side([&] { optimizer_->step_part(params, split, params.size(), scale); },
+               [&] { optimizer_->step_part(params, 0, split, scale); });
   gradients_zero_ = true;
-  ++updates_;
+  ++(lagged() ? lagged_updates_ : updates_);  // updates_ is the caller's to read
 }
 
 void OnPolicyActorCritic::save(nn::CheckpointWriter& w) {
-  save_actor_critic(w, actor_, critic_, *optimizer_, rng_, updates_);
+  join_update();
+  save_actor_critic(w, actor_, critic_, *optimizer_, rng_, updates_,
+                    lagged() ? &acting_actor_ : nullptr);
 }
 
 void OnPolicyActorCritic::load(const nn::CheckpointReader& r) {
-  load_actor_critic(r, actor_, critic_, *optimizer_, rng_, updates_);
+  join_update();
+  load_actor_critic(r, actor_, critic_, *optimizer_, rng_, updates_,
+                    lagged() ? &acting_actor_ : nullptr);
   actor_layers_.clear();
   critic_layers_.clear();
 }

@@ -40,6 +40,8 @@ Ppo::Ppo(AgentOptions& o)
       vf_clip_(o.parameters.number("vf_clip", 0.0)),
       target_kl_(o.parameters.number("target_kl", 0.0)),
       normalize_advantage_(o.parameters.integer("normalize_advantage", 1) != 0) {
+  // Its minibatches read the rollout's log-probabilities, which act() writes on: no lag.
+  if (lagged()) throw std::invalid_argument("ppo: update_lag is a2c's; ppo takes 0 only");
   if (epochs_ < 1) throw std::invalid_argument("ppo: epochs must be at least 1");
   if (minibatches_ < 1) throw std::invalid_argument("ppo: minibatches must be at least 1");
   if (!(clip_ > 0)) throw std::invalid_argument("ppo: clip must be positive");

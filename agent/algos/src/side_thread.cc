@@ -65,21 +65,16 @@ void SideThread::serve() {
   }
 }
 
-void SideThread::run(const std::function<void()>& side, const std::function<void()>& here) {
+void SideThread::hand_over(const std::function<void()>& job) {
   if (!thread_.joinable()) thread_ = std::thread([this] { serve(); });
   error_ = nullptr;
   busy_.store(true, std::memory_order_relaxed);
-  job_.store(&side, std::memory_order_release);
-  {
-    std::lock_guard lock(mutex_);
-    if (side_asleep_) wake_.notify_one();
-  }
-  std::exception_ptr mine;
-  try {
-    here();
-  } catch (...) {
-    mine = std::current_exception();
-  }
+  job_.store(&job, std::memory_order_release);
+  std::lock_guard lock(mutex_);
+  if (side_asleep_) wake_.notify_one();
+}
+
+void SideThread::wait() {
   const auto finished = [this] { return !busy_.load(std::memory_order_acquire); };
   if (!spin(kCallerSpin, finished)) {
     std::unique_lock lock(mutex_);
@@ -87,8 +82,29 @@ void SideThread::run(const std::function<void()>& side, const std::function<void
     done_.wait(lock, finished);
     caller_asleep_ = false;
   }
-  if (mine) std::rethrow_exception(mine);
+  started_ = nullptr;
   if (error_) std::rethrow_exception(error_);
+}
+
+void SideThread::start(std::function<void()> job) {
+  started_ = std::move(job);
+  hand_over(started_);
+}
+
+void SideThread::run(const std::function<void()>& side, const std::function<void()>& here) {
+  hand_over(side);
+  std::exception_ptr mine;
+  try {
+    here();
+  } catch (...) {
+    mine = std::current_exception();
+  }
+  try {
+    wait();
+  } catch (...) {
+    if (!mine) throw;
+  }
+  if (mine) std::rethrow_exception(mine);
 }
 
 }  // namespace svc::agent

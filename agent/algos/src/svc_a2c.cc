@@ -32,10 +32,6 @@ SvcA2c::ReplayAction replay_action(AgentOptions& o) {
   throw std::invalid_argument("svc-a2c: replay_sampled must be 0 or 1");
 }
 
-void copy_weights(const std::vector<nn::Parameter>& to, const std::vector<nn::Parameter>& from) {
-  nn::soft_update(to, from, 1.0);
-}
-
 FeatureSpec input_features(AgentOptions& o) {
   return feature_spec(o.spec, o.parameters, 1);
 }
@@ -69,8 +65,8 @@ SvcA2c::SvcA2c(AgentOptions& o)
       memory_(static_cast<std::size_t>(o.parameters.integer("memory", 50000)),
               static_cast<std::size_t>(observation_inputs(o.spec)), arch_.actions) {
   // The targets start as copies of the models they follow.
-  copy_weights(target_actor_.parameters(), actor_.parameters());
-  copy_weights(target_critic_.parameters(), critic_.parameters());
+  nn::copy_values(target_actor_.parameters(), actor_.parameters());
+  nn::copy_values(target_critic_.parameters(), critic_.parameters());
   if (batch_size_ < 1 || !(replay_ratio_ > 0))
     throw std::invalid_argument("svc-a2c: batch must be at least 1 and replay_ratio positive");
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace svc::nn {
 
@@ -33,17 +34,32 @@ void zero_grad(const std::vector<Parameter>& params) {
   for (const auto& p : params) p.grad->setZero();
 }
 
-void soft_update(const std::vector<Parameter>& target, const std::vector<Parameter>& source,
-                 double tau) {
+namespace {
+
+void check_same_shapes(const char* what, const std::vector<Parameter>& target,
+                       const std::vector<Parameter>& source) {
   if (target.size() != source.size())
-    throw std::invalid_argument("soft_update: networks differ in parameter count");
-  const auto t = static_cast<Scalar>(tau);
-  for (std::size_t i = 0; i < target.size(); ++i) {
+    throw std::invalid_argument(std::string(what) + ": networks differ in parameter count");
+  for (std::size_t i = 0; i < target.size(); ++i)
     if (target[i].value->rows() != source[i].value->rows() ||
         target[i].value->cols() != source[i].value->cols())
-      throw std::invalid_argument("soft_update: parameter " + source[i].name + " differs in shape");
+      throw std::invalid_argument(std::string(what) + ": parameter " + source[i].name +
+                                  " differs in shape");
+}
+
+}  // namespace
+
+void soft_update(const std::vector<Parameter>& target, const std::vector<Parameter>& source,
+                 double tau) {
+  check_same_shapes("soft_update", target, source);
+  const auto t = static_cast<Scalar>(tau);
+  for (std::size_t i = 0; i < target.size(); ++i)
     *target[i].value = t * *source[i].value + (Scalar(1) - t) * *target[i].value;
-  }
+}
+
+void copy_values(const std::vector<Parameter>& target, const std::vector<Parameter>& source) {
+  check_same_shapes("copy_values", target, source);
+  for (std::size_t i = 0; i < target.size(); ++i) *target[i].value = *source[i].value;
 }
 
 }  // namespace svc::nn

@@ -51,8 +51,10 @@ struct World {
   }
 };
 
-std::unique_ptr<Agent> make(const std::string& algo, const svc::v1::EnvSpec& spec,
+// `name`: the algorithm, or "a2c update_lag=1" (its update in flight when saved).
+std::unique_ptr<Agent> make(const std::string& name, const svc::v1::EnvSpec& spec,
                             std::uint64_t seed) {
+  const std::string algo = name.substr(0, name.find(' '));
   AgentOptions o;
   o.spec = spec;
   o.num_copies = kCopies;
@@ -68,6 +70,7 @@ std::unique_ptr<Agent> make(const std::string& algo, const svc::v1::EnvSpec& spe
   // Rollouts of 25 steps: two updates by the save (the second one from the learn() before
   // it), and none of a rollout in flight.
   if (algo == "ppo") o.parameters.set("n_steps=25");
+  if (name != algo) o.parameters.set(name.substr(algo.size() + 1));
   return default_registry().make(algo, o);
 }
 
@@ -87,7 +90,7 @@ TEST_CASE("A learner loaded from its checkpoint goes on bit for bit as the one t
   test::LocalServer server;
   auto config = server.options("a2c").config;
   config.set_max_steps(50);
-  for (const std::string algo : {"a2c", "ppo", "reinforce", "svc-a2c"}) {
+  for (const std::string algo : {"a2c", "a2c update_lag=1", "ppo", "reinforce", "svc-a2c"}) {
     DYNAMIC_SECTION(algo) {
       // 50 steps: every 50-step episode has just ended and a2c's rollout is complete, so
       // nothing in flight is lost; reinforce has learned its first mini-batches and keeps the rest.

@@ -1,7 +1,9 @@
 // The side thread of the learners' updates: both jobs run, every time, and an exception of
-// either reaches the caller after both have finished.
+// either reaches the caller after both have finished; a job started alone (start, wait) runs
+// while the caller goes on.
 #include "svc/agent/side_thread.h"
 
+#include <atomic>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <stdexcept>
@@ -47,5 +49,30 @@ TEST_CASE("SideThread hands over jobs in quick succession and after it has gone 
   side.run([&] { ++n; }, [] {});
   // The caller waits past its spin for a long side job.
   side.run([&] { std::this_thread::sleep_for(std::chrono::milliseconds(5)), ++n; }, [] {});
+  REQUIRE(n == 2);
+}
+
+TEST_CASE(
+    "SideThread::start returns at once, the job runs on while the caller works, wait joins it") {
+  SideThread side;
+  std::atomic<bool> release{false};
+  std::atomic<int> stage{0};
+  side.start([&] {
+    stage = 1;
+    while (!release) std::this_thread::yield();  // runs until the caller lets it end
+    stage = 2;
+  });
+  while (stage.load() == 0) std::this_thread::yield();  // start() returned with the job running
+  REQUIRE(stage == 1);
+  release = true;
+  side.wait();
+  REQUIRE(stage == 2);
+  // A failing job's exception comes out of wait(), and the thread takes the next job.
+  side.start([] { throw std::runtime_error("update"); });
+  REQUIRE_THROWS_WITH(side.wait(), "update");
+  int n = 0;
+  side.start([&] { ++n; });
+  side.wait();
+  side.run([&] { ++n; }, [] {});
   REQUIRE(n == 2);
 }

@@ -149,24 +149,26 @@ TEST_CASE("train --resume restores the agent exactly and trains on exactly as it
   constexpr std::uint64_t kHalf = 800, kWhole = 1600;  // 200 and 400 steps of 4 copies
   const std::vector<std::pair<std::string, std::vector<std::string>>> learners = {
       {"a2c", {}},
+      {"a2c", {"update_lag=1"}},  // its update in flight when the run ends
       {"ppo", {"n_steps=25"}},
       {"reinforce", {"batch_steps=64"}},
       {"svc-a2c", {"warmup=64", "memory=3000", "batch=32"}}};
   for (const auto& [algo, params] : learners) {
-    DYNAMIC_SECTION(algo) {
+    DYNAMIC_SECTION(algo << (params.empty() ? "" : " " + params.front())) {
       RunOptions o = server.options(algo);
       o.envs = 4;
       o.seed = 3;
       o.steps = kHalf;
       for (const auto& p : params) o.parameters.set(p);
-      o.save = temp_path(algo + "_half.ckpt");
+      const std::string name = algo + (params.empty() ? "" : "_" + params.front());
+      o.save = temp_path(name + "_half.ckpt");
       std::ostringstream out;
       run_train(o, out);
       RunOptions r = server.options(algo);  // what svc-agent takes from the checkpoint:
       r.envs = o.envs;                      // the copies and the seed (main.cc)
       r.seed = o.seed;
       r.resume = o.save;
-      r.save = temp_path(algo + "_resumed.ckpt");
+      r.save = temp_path(name + "_resumed.ckpt");
       r.steps = kWhole;
       run_train(r, out);
       INFO(out.str());

@@ -24,16 +24,19 @@
 // policy starts close to and learns to depart from; action_mask.h), compass_ties 0 (which
 // equally good compass moves the prior favours: 0 all of them, as the compass agent's
 // tie_break 0 chooses among them at random; 1 the first in action order, as its tie_break 1),
-// lr_decay 0.
+// lr_decay 0, update_lag 0 (1: the update runs on a second thread while the learner acts on,
+// with weights one update old; OnPolicyActorCritic).
 #pragma once
 
 #include "svc/agent/on_policy_actor_critic.h"
 
 namespace svc::agent {
 
-class A2c : public OnPolicyActorCritic {
+class A2c final : public OnPolicyActorCritic {
  public:
   explicit A2c(AgentOptions& options);
+  // An update in flight (update_lag) is this class's update(): it ends before the class does.
+  ~A2c() override { join_update_quietly(); }
 
  private:
   void update() override;

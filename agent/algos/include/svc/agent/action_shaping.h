@@ -36,6 +36,9 @@ class ActionShaping {
   // of `observation` becomes the next sample, after forget() started a new batch.
   void keep(std::span<const std::uint8_t> observation, const FeatureSpec& features);
   void forget();
+  // Exchanges the rollout's samples with `other`'s (a lagged update's, which must shape as
+  // this one does), leaving what act() saw last here.
+  void swap_samples(ActionShaping& other);
   // The update: shapes column `column` of `logits` as act() shaped sample `sample`.
   void apply(nn::Matrix& logits, Eigen::Index column, std::size_t sample) const;
 

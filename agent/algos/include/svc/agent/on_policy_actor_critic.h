@@ -11,7 +11,15 @@
 // planned steps, as RL Zoo's "lin_" schedules and CleanRL's anneal_lr), mask_walls (1),
 // isolation_shaping (0; > 0: the weight of the lone-dirt potential, isolation_shaping.h),
 // hidden1, hidden2, coarse_hidden (the networks, spec_sizes.h), with_stop, frames, bumper,
-// onehot, dirt_presence (the inputs, features.h).
+// onehot, dirt_presence (the inputs, features.h), update_lag (a2c only; below).
+//
+// update_lag=1: the update of a complete rollout runs on a second thread while the learner
+// acts on the next rollout with a copy of the actor's weights from before it (the acting
+// actor); the copy takes the new weights when that next rollout is complete and its own update
+// starts. So the learner computes while the server steps, at the price of acting with weights
+// one update old (a lag as IMPALA's or A3C's, but fixed: the results do not depend on timing).
+// A checkpoint waits for the update in flight and keeps the acting actor too, so a resumed run
+// goes on exactly as the saved one would have.
 #pragma once
 
 #include <cstdint>
@@ -62,9 +70,16 @@ class OnPolicyActorCritic : public Learner {
                       const OnPolicyDefaults& defaults, std::unique_ptr<nn::Optimizer> optimizer,
                       double prior = 0.0);
 
-  // One update on the complete rollout; the base then clears it and counts the update
-  // unless update() counted its own (ppo: one per minibatch).
+  // One update on the complete rollout, update_rollout() (and update_shaping()'s samples of
+  // it); the base then clears it. With update_lag it runs on the update thread: it must
+  // touch only the actor, the critic, the optimiser and those two.
   virtual void update() = 0;
+  const OnPolicyRollout& update_rollout() const { return lagged() ? lagged_rollout_ : rollout_; }
+  const ActionShaping& update_shaping() const { return lagged() ? lagged_shaping_ : shaping_; }
+  bool lagged() const { return update_lag_ > 0; }
+  // For a destructor: waits for an update in flight, ignoring its failure (a learner that is
+  // going has no one to report it to).
+  void join_update_quietly() noexcept;
   // The policy's probabilities of act()'s shaped logits (a2c: their softmax).
   virtual nn::Matrix probabilities(const nn::Matrix& logits);
   // act() chose `actions` from probabilities(): what an algorithm keeps of it (ppo: the
@@ -78,18 +93,20 @@ class OnPolicyActorCritic : public Learner {
   // them so (it does, in the same pass as the step).
   void clear_gradients();
   // Runs `critic` on the side thread and `actor` on this one (side_thread.h): the two
-  // networks' passes of an update, which must not touch the other network.
+  // networks' passes of an update, which must not touch the other network. Lagged: one after
+  // the other on the update thread (the same bits either way).
   void side_by_side(const std::function<void()>& critic, const std::function<void()>& actor);
   // The step of the optimiser over parameters() with the global norm of their gradients
   // clipped to max_grad_norm, and one more update counted; the actor's part and the
   // critic's side by side, with the same results as one pass over the list.
   void clip_and_step();
-  // net.forward(rollout_.states(), mode), its leading layers from `layers`' steps (the ones
-  // not there yet computed now): the critic's, filled while the server steps; the actor's,
-  // kept from act() when reuse_acting_pass_. Bit for bit the pass over the whole rollout.
+  // net.forward(update_rollout().states(), mode), its leading layers from `layers`' steps
+  // (the ones not there yet computed now): the critic's, filled while the server steps; the
+  // actor's, kept from act() when reuse_acting_pass_. Bit for bit the pass over the whole
+  // rollout. With update_lag, the whole pass now (nothing is computed ahead).
   nn::Matrix rollout_pass(nn::Sequential& net, RolloutLayers& layers, nn::Mode mode);
 
-  int n_steps_, policy_actions_ = 4;
+  int n_steps_, update_lag_, policy_actions_ = 4;
   double gamma_, gae_lambda_, vf_coef_, ent_coef_, max_grad_norm_, reward_scale_;
   nn::Sequential actor_, critic_;
   nn::Rng rng_;
@@ -104,6 +121,11 @@ class OnPolicyActorCritic : public Learner {
  private:
   // The transition with its rewards shaped by the lone-dirt potential (isolation_shaping).
   Transition shaped(const Transition& t);
+  // update_lag: waits for the update in flight, if any, and counts it.
+  void join_update();
+  // update_lag: the complete rollout goes to the update thread, once the previous update is
+  // joined and its weights copied into the acting actor.
+  void start_lagged_update();
 
   std::string_view algorithm_;
   double lr_, isolation_shaping_;
@@ -113,7 +135,18 @@ class OnPolicyActorCritic : public Learner {
   nn::SparseBatch acting_;  // act()'s input, reused from step to step
   BumperInput bumper_;
   bool gradients_zero_ = false;
+  // update_lag: the actor that acts while the update thread trains actor_; the rollout and
+  // shaping the update reads while act() and observe() fill rollout_ and shaping_; the
+  // learning rate asked for since the last update began (set when the next one begins); the
+  // updates the thread finished, counted when it is joined.
+  nn::Sequential acting_actor_;
+  OnPolicyRollout lagged_rollout_;
+  ActionShaping lagged_shaping_;
+  double lagged_lr_ = 0.0;
+  std::uint64_t lagged_updates_ = 0;
+  bool update_in_flight_ = false;
   SideThread side_;
+  SideThread update_thread_;  // last: it finishes its job before anything it touches goes
 };
 
 }  // namespace svc::agent

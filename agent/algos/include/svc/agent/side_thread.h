@@ -9,6 +9,9 @@
 // machine (measured both ways: the wake and the wait for its end), so both sides first spin
 // for a short while - the side thread for the next job, the caller for the job's
 // end - and sleep only after that.
+//
+// start() and wait() hand it one job without waiting: a2c's lagged update (update_lag), which
+// runs while the caller acts on the next rollout.
 #pragma once
 
 #include <atomic>
@@ -31,8 +34,13 @@ class SideThread {
   // returns once both have, rethrowing an exception of either (the caller's first). The two
   // must not touch the same data.
   void run(const std::function<void()>& side, const std::function<void()>& here);
+  // Starts `job` on the side thread and returns; wait() returns once it has, rethrowing its
+  // exception. One job at a time: start() again only after wait().
+  void start(std::function<void()> job);
+  void wait();
 
  private:
+  void hand_over(const std::function<void()>& job);
   void serve();
 
   std::atomic<const std::function<void()>*> job_{nullptr};
@@ -41,6 +49,7 @@ class SideThread {
   std::mutex mutex_;          // for the sleeps, and guards the three flags below
   std::condition_variable wake_, done_;
   bool stop_ = false, side_asleep_ = false, caller_asleep_ = false;
+  std::function<void()> started_;  // start()'s job, kept until wait()
   std::thread thread_;
 };
 

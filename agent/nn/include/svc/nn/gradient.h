@@ -27,5 +27,8 @@ double clip_and_step(Optimizer& optimizer, const std::vector<Parameter>& params,
 // Throws std::invalid_argument if the two lists differ in count or shape.
 void soft_update(const std::vector<Parameter>& target, const std::vector<Parameter>& source,
                  double tau);
+// target <- source exactly (a target network's or an acting copy's refresh); throws as
+// soft_update() does.
+void copy_values(const std::vector<Parameter>& target, const std::vector<Parameter>& source);
 
 }  // namespace svc::nn
