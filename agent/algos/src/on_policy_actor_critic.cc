@@ -188,8 +188,8 @@ void OnPolicyActorCritic::start_lagged_update() {
   rollout_.clear();
   shaping_.swap_samples(lagged_shaping_);
   if (lr_decay_) optimizer_->set_learning_rate(lagged_lr_);
-  update_in_flight_ = true;
   update_thread_.start([this] { update(); });
+  update_in_flight_ = true;
 }
 
 std::vector<nn::Parameter> OnPolicyActorCritic::parameters() {

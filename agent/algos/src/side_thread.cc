@@ -1,6 +1,7 @@
 #include "svc/agent/side_thread.h"
 
 #include <chrono>
+#include <stdexcept>
 
 namespace svc::agent {
 namespace {
@@ -87,6 +88,8 @@ void SideThread::wait() {
 }
 
 void SideThread::start(std::function<void()> job) {
+  if (busy_.load(std::memory_order_acquire))
+    throw std::logic_error("SideThread::start: the last job was not waited for");
   started_ = std::move(job);
   hand_over(started_);
 }

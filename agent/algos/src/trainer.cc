@@ -98,12 +98,15 @@ Progress train(Agent& agent, ResilientVectorEnv& env, const TrainOptions& option
       reported_at = state.steps;
     }
     if (options.save && options.save_every_s > 0 && due(now, last_save, options.save_every_s)) {
-      agent.learn();  // what this step completed, so the checkpoint holds it
+      // No learn() first: an update the next act() would not otherwise have seen yet (or a
+      // reinforce mini-batch more) would make the run depend on when the saves fall. A
+      // rollout complete but not learned from yet is left out, as one in progress is.
       options.save(state);
       last_save = Clock::now();
     }
   }
   agent.learn();  // what the last step completed
+  agent.finish_learning();
   fill(Clock::now());
   // The final line, unless the last step's line was just printed.
   if (options.report && reported_at != state.steps) options.report(progress);

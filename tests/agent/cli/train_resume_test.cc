@@ -247,6 +247,39 @@ TEST_CASE("train --resume refuses what it cannot continue, clearly") {
   fs::remove(ckpt);
 }
 
+// Periodic saves fall where the clock says; what the run learns must not depend on it (a
+// save that ran an update early would change which weights act next, or add a mini-batch).
+TEST_CASE("train --save-every does not change what a run learns, nor its update count") {
+  test::LocalServer server;
+  const std::vector<std::pair<std::string, std::vector<std::string>>> learners = {
+      {"a2c", {}}, {"a2c", {"update_lag=1"}}, {"reinforce", {"batch_steps=64"}}};
+  for (const auto& [algo, params] : learners) {
+    DYNAMIC_SECTION(algo << (params.empty() ? "" : " " + params.front())) {
+      auto run = [&](double every, const std::string& path) {
+        RunOptions o = server.options(algo);
+        o.envs = 4;
+        o.seed = 3;
+        o.steps = 2000;  // 500 vector steps: a2c's 100 rollouts, saves on and off their ends
+        for (const auto& p : params) o.parameters.set(p);
+        o.save = path;
+        o.save_every_s = every;
+        std::ostringstream out;
+        const Progress p = run_train(o, out);
+        svc::checkpoint::v1::Checkpoint c = svc::nn::CheckpointReader(path).message();
+        c.clear_metadata();
+        c.clear_run();
+        fs::remove(path);
+        return std::make_pair(p.updates, c);
+      };
+      const auto plain = run(0, temp_path(algo + "_plain.ckpt"));
+      const auto saving = run(0.001, temp_path(algo + "_every.ckpt"));
+      REQUIRE(saving.first == plain.first);
+      REQUIRE(google::protobuf::util::MessageDifferencer::Equals(saving.second, plain.second));
+      if (algo == "a2c") REQUIRE(plain.first == 100);  // the last rollout's update counted
+    }
+  }
+}
+
 TEST_CASE("train --save-every leaves a whole checkpoint at every moment, even after SIGKILL") {
   test::LocalServer server;
   const std::string ckpt = temp_path("every.ckpt"), csv = temp_path("every.csv");

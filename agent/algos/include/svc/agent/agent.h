@@ -80,6 +80,9 @@ class Agent {
   // (the actions of the step in flight came from the weights before it), as in any
   // pipelined actor-learner.
   virtual void learn() {}
+  // Waits for whatever learn() left running (a2c's update_lag: the update in flight), so
+  // that updates() and the weights hold it; the training loop calls it at its end.
+  virtual void finish_learning() {}
 
   // Evaluation's action choice (the most likely action, or a sample at a temperature);
   // agents without a distribution over actions (random, greedy) ignore it.

@@ -59,6 +59,7 @@ class OnPolicyActorCritic : public Learner {
   void act(const Observations& observations, std::span<std::uint8_t> actions) final;
   void observe(const Transition& transition) final;
   void learn() final;
+  void finish_learning() final { join_update(); }
   void set_training_progress(double fraction) final;
   void save(nn::CheckpointWriter& writer) final;
   void load(const nn::CheckpointReader& reader) final;
@@ -72,7 +73,9 @@ class OnPolicyActorCritic : public Learner {
 
   // One update on the complete rollout, update_rollout() (and update_shaping()'s samples of
   // it); the base then clears it. With update_lag it runs on the update thread: it must
-  // touch only the actor, the critic, the optimiser and those two.
+  // touch only the actor, the critic, the optimiser, those two and what side_by_side() and
+  // clip_and_step() keep (and a subclass that allows the lag must join it in its
+  // destructor: join_update_quietly()).
   virtual void update() = 0;
   const OnPolicyRollout& update_rollout() const { return lagged() ? lagged_rollout_ : rollout_; }
   const ActionShaping& update_shaping() const { return lagged() ? lagged_shaping_ : shaping_; }
@@ -121,7 +124,7 @@ class OnPolicyActorCritic : public Learner {
  private:
   // The transition with its rewards shaped by the lone-dirt potential (isolation_shaping).
   Transition shaped(const Transition& t);
-  // update_lag: waits for the update in flight, if any, and counts it.
+  // update_lag: waits for the update in flight, if any, and counts it; rethrows its error.
   void join_update();
   // update_lag: the complete rollout goes to the update thread, once the previous update is
   // joined and its weights copied into the acting actor.
