@@ -166,11 +166,11 @@ void OnPolicyActorCritic::learn() {
 
 nn::Matrix OnPolicyActorCritic::rollout_pass(nn::Sequential& net, RolloutLayers& layers,
                                              nn::Mode mode) {
-  const nn::SparseBatch& states = update_rollout().states();
-  const int depth = lagged() ? 0 : net.layers_by_columns(rollout_.copies());
-  if (depth == 0) return net.forward(states, mode);
-  layers.fill(net, states, rollout_.steps(), n_steps_, rollout_.copies(), depth);
-  return net.forward_rest(states, layers.outputs(), mode);
+  const OnPolicyRollout& rollout = update_rollout();
+  const int depth = lagged() ? 0 : net.layers_by_columns(rollout.copies());
+  if (depth == 0) return net.forward(rollout.states(), mode);
+  layers.fill(net, rollout.states(), rollout.steps(), n_steps_, rollout.copies(), depth);
+  return net.forward_rest(rollout.states(), layers.outputs(), mode);
 }
 
 void OnPolicyActorCritic::join_update() {

@@ -84,6 +84,22 @@ const svc::checkpoint::v1::TrainingRun& run_of(const svc::nn::CheckpointReader& 
   return r.message().run();
 }
 
+// A checkpoint's agent part: all but what svc-agent adds (metadata, the run).
+svc::checkpoint::v1::Checkpoint agent_part(const std::string& path) {
+  svc::checkpoint::v1::Checkpoint c = svc::nn::CheckpointReader(path).message();
+  c.clear_metadata();
+  c.clear_run();
+  return c;
+}
+
+// A learner of these tests and its parameters beyond the defaults.
+using Learners = std::vector<std::pair<std::string, std::vector<std::string>>>;
+
+// The learner's name for a section and its files: "a2c", "a2c update_lag=1".
+std::string label(const std::string& algo, const std::vector<std::string>& params) {
+  return params.empty() ? algo : algo + " " + params.front();
+}
+
 }  // namespace
 
 TEST_CASE("train --resume continues a run: steps, updates, episodes and the CSV go on") {
@@ -147,20 +163,19 @@ TEST_CASE("train --resume continues a run: steps, updates, episodes and the CSV 
 TEST_CASE("train --resume restores the agent exactly and trains on exactly as it would have") {
   test::LocalServer server;
   constexpr std::uint64_t kHalf = 800, kWhole = 1600;  // 200 and 400 steps of 4 copies
-  const std::vector<std::pair<std::string, std::vector<std::string>>> learners = {
-      {"a2c", {}},
-      {"a2c", {"update_lag=1"}},  // its update in flight when the run ends
-      {"ppo", {"n_steps=25"}},
-      {"reinforce", {"batch_steps=64"}},
-      {"svc-a2c", {"warmup=64", "memory=3000", "batch=32"}}};
+  const Learners learners = {{"a2c", {}},
+                             {"a2c", {"update_lag=1"}},  // its update in flight when the run ends
+                             {"ppo", {"n_steps=25"}},
+                             {"reinforce", {"batch_steps=64"}},
+                             {"svc-a2c", {"warmup=64", "memory=3000", "batch=32"}}};
   for (const auto& [algo, params] : learners) {
-    DYNAMIC_SECTION(algo << (params.empty() ? "" : " " + params.front())) {
+    const std::string name = label(algo, params);
+    DYNAMIC_SECTION(name) {
       RunOptions o = server.options(algo);
       o.envs = 4;
       o.seed = 3;
       o.steps = kHalf;
       for (const auto& p : params) o.parameters.set(p);
-      const std::string name = algo + (params.empty() ? "" : "_" + params.front());
       o.save = temp_path(name + "_half.ckpt");
       std::ostringstream out;
       run_train(o, out);
@@ -192,13 +207,6 @@ TEST_CASE("train --resume restores the agent exactly and trains on exactly as it
         svc::nn::CheckpointWriter w;
         agent->save(w);
         return w.message();
-      };
-      // A checkpoint's agent part: all but what svc-agent adds (metadata, the run).
-      auto agent_part = [](const std::string& path) {
-        svc::checkpoint::v1::Checkpoint c = svc::nn::CheckpointReader(path).message();
-        c.clear_metadata();
-        c.clear_run();
-        return c;
       };
       using google::protobuf::util::MessageDifferencer;
       const auto half = agent_state();
@@ -251,10 +259,11 @@ TEST_CASE("train --resume refuses what it cannot continue, clearly") {
 // save that ran an update early would change which weights act next, or add a mini-batch).
 TEST_CASE("train --save-every does not change what a run learns, nor its update count") {
   test::LocalServer server;
-  const std::vector<std::pair<std::string, std::vector<std::string>>> learners = {
+  const Learners learners = {
       {"a2c", {}}, {"a2c", {"update_lag=1"}}, {"reinforce", {"batch_steps=64"}}};
   for (const auto& [algo, params] : learners) {
-    DYNAMIC_SECTION(algo << (params.empty() ? "" : " " + params.front())) {
+    const std::string name = label(algo, params);
+    DYNAMIC_SECTION(name) {
       auto run = [&](double every, const std::string& path) {
         RunOptions o = server.options(algo);
         o.envs = 4;
@@ -265,14 +274,12 @@ TEST_CASE("train --save-every does not change what a run learns, nor its update 
         o.save_every_s = every;
         std::ostringstream out;
         const Progress p = run_train(o, out);
-        svc::checkpoint::v1::Checkpoint c = svc::nn::CheckpointReader(path).message();
-        c.clear_metadata();
-        c.clear_run();
+        auto c = agent_part(path);
         fs::remove(path);
         return std::make_pair(p.updates, c);
       };
-      const auto plain = run(0, temp_path(algo + "_plain.ckpt"));
-      const auto saving = run(0.001, temp_path(algo + "_every.ckpt"));
+      const auto plain = run(0, temp_path(name + "_plain.ckpt"));
+      const auto saving = run(0.001, temp_path(name + "_every.ckpt"));
       REQUIRE(saving.first == plain.first);
       REQUIRE(google::protobuf::util::MessageDifferencer::Equals(saving.second, plain.second));
       if (algo == "a2c") REQUIRE(plain.first == 100);  // the last rollout's update counted
