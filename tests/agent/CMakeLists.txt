@@ -19,6 +19,7 @@ add_executable(svc_agent_tests agents_against_server_test.cc parameters_test.cc
   algos/agent_state_test.cc algos/isolation_shaping_test.cc algos/ppo_ratio_test.cc
   algos/resilient_vector_env_test.cc algos/side_thread_test.cc algos/rollout_layers_test.cc
   algos/features_test.cc algos/categorical_test.cc algos/update_lag_test.cc
+  algos/gradient_clipping_test.cc
   cli/agent_process.cc
   cli/train_resume_test.cc)
 target_include_directories(svc_agent_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}

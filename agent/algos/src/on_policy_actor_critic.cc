@@ -43,6 +43,7 @@ OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOption
       lr_(o.parameters.number("lr", d.lr)),
       isolation_shaping_(o.parameters.number("isolation_shaping", 0.0)),
       lr_decay_(o.parameters.integer("lr_decay", 0) != 0),
+      clip_separately_(o.parameters.integer("clip_separately", 0) != 0),
       optimizer_(std::move(optimizer)),
       lagged_shaping_(shaping_) {
   const std::string name(algorithm);
@@ -226,12 +227,20 @@ void OnPolicyActorCritic::clip_and_step() {
       squares[i] = static_cast<double>(params[i].grad->squaredNorm());
   };
   side_by_side([&] { square(split, params.size()); }, [&] { square(0, split); });
-  double sq = 0.0;
-  for (const double s : squares) sq += s;
-  const nn::Scalar scale = nn::clip_scale(std::sqrt(sq), max_grad_norm_);
+  auto norm = [&](std::size_t first, std::size_t last) {
+    double sq = 0.0;
+    for (std::size_t i = first; i < last; ++i) sq += squares[i];
+    return std::sqrt(sq);
+  };
+  nn::Scalar actor_scale = nn::clip_scale(norm(0, params.size()), max_grad_norm_);
+  nn::Scalar critic_scale = actor_scale;
+  if (clip_separately_) {
+    actor_scale = nn::clip_scale(norm(0, split), max_grad_norm_);
+    critic_scale = nn::clip_scale(norm(split, params.size()), max_grad_norm_);
+  }
   optimizer_->begin_step(params);
-  side_by_side([&] { optimizer_->step_part(params, split, params.size(), scale); },
-               [&] { optimizer_->step_part(params, 0, split, scale); });
+  side_by_side([&] { optimizer_->step_part(params, split, params.size(), critic_scale); },
+               [&] { optimizer_->step_part(params, 0, split, actor_scale); });
   gradients_zero_ = true;
   ++(lagged() ? lagged_updates_ : updates_);  // updates_ is the caller's to read
 }

@@ -9,11 +9,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "server_fixture.h"
-#include "svc/checkpoint/v1/checkpoint.pb.h"
-#include "svc/nn/checkpoint.h"
+#include "stepped_world.h"
 
 using namespace svc::agent;
+using svc::agent::test::state_of;
 namespace fs = std::filesystem;
 
 namespace {
@@ -26,29 +25,10 @@ std::string temp_path(const std::string& name) {
       .string();
 }
 
-struct World {
-  svc::Client client;
-  svc::RemoteVectorEnv env;
-  std::vector<std::uint8_t> current, next;
+// The world of these tests, the same maps for every learner.
+struct World : test::SteppedWorld {
   World(const test::LocalServer& server, const svc::v1::EnvConfig& config)
-      : client(server.process.endpoint()),
-        env(client, config, kCopies, kSeed, svc::v1::AUTORESET_MODE_SAME_STEP),
-        current(env.reset(kSeed).observations) {}
-
-  // One step as the trainer takes it (learning while the server steps); `agent` null
-  // replays `actions` without an agent.
-  void step(Agent* agent, std::vector<std::uint8_t>& actions) {
-    const Observations obs{current, kCopies, env.observation_size()};
-    if (agent) agent->act(obs, actions);
-    env.send_step(actions);
-    if (agent) agent->learn();
-    const svc::Batch& b = env.receive_step();
-    where_actions_led(b, env.observation_size(), next);
-    if (agent)
-      agent->observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
-                                Observations{next, kCopies, env.observation_size()}});
-    current = b.observations;
-  }
+      : SteppedWorld(server, config, kCopies, kSeed) {}
 };
 
 // `name`: the algorithm, or "a2c update_lag=1" (its update in flight when saved).
@@ -72,12 +52,6 @@ std::unique_ptr<Agent> make(const std::string& name, const svc::v1::EnvSpec& spe
   if (algo == "ppo") o.parameters.set("n_steps=25");
   if (name != algo) o.parameters.set(name.substr(algo.size() + 1));
   return default_registry().make(algo, o);
-}
-
-svc::checkpoint::v1::Checkpoint state_of(Agent& agent) {
-  svc::nn::CheckpointWriter w;
-  agent.save(w);
-  return w.message();
 }
 
 bool same(const svc::checkpoint::v1::Checkpoint& a, const svc::checkpoint::v1::Checkpoint& b) {

@@ -9,11 +9,10 @@
 #include <catch2/catch.hpp>
 #include <cstdio>
 
-#include "server_fixture.h"
-#include "svc/checkpoint/v1/checkpoint.pb.h"
-#include "svc/nn/checkpoint.h"
+#include "stepped_world.h"
 
 using namespace svc::agent;
+using svc::agent::test::state_of;
 namespace pb = svc::checkpoint::v1;
 
 namespace {
@@ -31,12 +30,6 @@ std::unique_ptr<Agent> make_a2c(const svc::v1::EnvSpec& spec, int lag, std::uint
   o.parameters.set("with_stop=1");
   o.parameters.set("update_lag=" + std::to_string(lag));
   return default_registry().make("a2c", o);
-}
-
-pb::Checkpoint state_of(Agent& agent) {
-  svc::nn::CheckpointWriter w;
-  agent.save(w);
-  return w.message();
 }
 
 bool same_network(const pb::Checkpoint& a, const std::string& name_a, const pb::Checkpoint& b,

@@ -8,7 +8,10 @@
 //
 // Parameters read here (each algorithm gives its own defaults): n_steps, gamma, gae_lambda,
 // vf_coef, ent_coef, max_grad_norm, reward_scale, lr, lr_decay (1: linear to 0 over the
-// planned steps, as RL Zoo's "lin_" schedules and CleanRL's anneal_lr), mask_walls (1),
+// planned steps, as RL Zoo's "lin_" schedules and CleanRL's anneal_lr), clip_separately (0;
+// 1: the actor's gradient norm and the critic's clipped each on its own, so a spike of the
+// value loss - a wall or STOP that costs tens of reward units - does not shrink the policy's
+// step), mask_walls (1),
 // isolation_shaping (0; > 0: the weight of the lone-dirt potential, isolation_shaping.h),
 // hidden1, hidden2, coarse_hidden (the networks, spec_sizes.h), with_stop, frames, bumper,
 // onehot, dirt_presence (the inputs, features.h), update_lag (a2c only; below).
@@ -100,8 +103,9 @@ class OnPolicyActorCritic : public Learner {
   // the other on the update thread (the same bits either way).
   void side_by_side(const std::function<void()>& critic, const std::function<void()>& actor);
   // The step of the optimiser over parameters() with the global norm of their gradients
-  // clipped to max_grad_norm, and one more update counted; the actor's part and the
-  // critic's side by side, with the same results as one pass over the list.
+  // clipped to max_grad_norm (clip_separately: the actor's and the critic's norms each), and
+  // one more update counted; the actor's part and the critic's side by side, with the same
+  // results as one pass over the list.
   void clip_and_step();
   // net.forward(update_rollout().states(), mode), its leading layers from `layers`' steps
   // (the ones not there yet computed now): the critic's, filled while the server steps; the
@@ -132,7 +136,7 @@ class OnPolicyActorCritic : public Learner {
 
   std::string_view algorithm_;
   double lr_, isolation_shaping_;
-  bool lr_decay_;
+  bool lr_decay_, clip_separately_;
   std::vector<float> shaped_rewards_;
   std::unique_ptr<nn::Optimizer> optimizer_;
   nn::SparseBatch acting_;  // act()'s input, reused from step to step
