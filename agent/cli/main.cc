@@ -51,13 +51,27 @@ void start_signal_thread() {
 struct EnvFlags {
   std::string height, width, generator, max_steps, collision;
   std::vector<std::string> sets, params;
-  bool any() const {
-    return !(height.empty() && width.empty() && generator.empty() && max_steps.empty() &&
-             collision.empty() && sets.empty());
-  }
 };
 
-// --resume continues the checkpoint's run: what the command line does not say comes from it.
+// The environment flags' fields, set on `config` (the defaults, or a resumed run's).
+void apply_env_flags(svc::v1::EnvConfig& config, const EnvFlags& f) {
+  const std::pair<const char*, const std::string*> named[] = {{"height", &f.height},
+                                                              {"width", &f.width},
+                                                              {"generator", &f.generator},
+                                                              {"max_steps", &f.max_steps},
+                                                              {"collision", &f.collision}};
+  for (const auto& [name, value] : named)
+    if (!value->empty()) svc::set_config_field(config, name, *value);
+  for (const auto& s : f.sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) throw CLI::ValidationError("--set", "expected name=value: " + s);
+    svc::set_config_field(config, s.substr(0, eq), s.substr(eq + 1));
+  }
+}
+
+// --resume continues the checkpoint's run: what the command line does not say comes from it,
+// field by field for the environment (--max-steps 60 changes the episodes' length and keeps
+// the run's map size, generator and the rest).
 void take_run_settings(svc::agent::RunOptions& o, const CLI::App& cmd, const EnvFlags& f) {
   const svc::nn::CheckpointReader reader(o.resume);
   const svc::agent::RunSettings s = svc::agent::run_settings_of(reader);
@@ -65,7 +79,8 @@ void take_run_settings(svc::agent::RunOptions& o, const CLI::App& cmd, const Env
   if (cmd.count("--envs") == 0) o.envs = s.envs;
   if (cmd.count("--seed") == 0) o.seed = s.seed;
   if (cmd.count("--steps") == 0) o.steps = s.target_steps;
-  if (!f.any()) o.config = s.config;
+  o.config = s.config;
+  apply_env_flags(o.config, f);
 }
 
 void add_common(CLI::App& cmd, svc::agent::RunOptions& o, EnvFlags& f) {
@@ -98,19 +113,8 @@ void add_common(CLI::App& cmd, svc::agent::RunOptions& o, EnvFlags& f) {
   cfg->add_option("--max-steps", f.max_steps, "steps after which an episode is truncated");
   cfg->add_option("--collision", f.collision, "terminate or bump");
   cmd.callback([&o, &f] {
-    const std::pair<const char*, std::string*> named[] = {{"height", &f.height},
-                                                          {"width", &f.width},
-                                                          {"generator", &f.generator},
-                                                          {"max_steps", &f.max_steps},
-                                                          {"collision", &f.collision}};
-    for (const auto& [name, value] : named)
-      if (!value->empty()) svc::set_config_field(o.config, name, *value);
+    apply_env_flags(o.config, f);
     for (const auto& p : f.params) o.parameters.set(p);
-    for (const auto& s : f.sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos) throw CLI::ValidationError("--set", "expected name=value: " + s);
-      svc::set_config_field(o.config, s.substr(0, eq), s.substr(eq + 1));
-    }
   });
 }
 

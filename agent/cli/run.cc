@@ -1,7 +1,10 @@
 #include "run.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -74,6 +77,22 @@ std::unique_ptr<Agent> make_agent(const RunOptions& o, const v1::EnvSpec& spec, 
   return agent;
 }
 
+// An output file (`flag` names it) checked before the work that fills it: a run must not
+// train for an hour, or evaluate every episode, to fail on a path at the end.
+void check_writable(const std::string& path, const std::string& flag) {
+  if (path.empty()) return;
+  namespace fs = std::filesystem;
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (fs::is_directory(p, ec))
+    throw std::invalid_argument(flag + " " + path + ": is a directory, not a file");
+  if (!fs::is_directory(dir, ec))
+    throw std::invalid_argument(flag + " " + path + ": no directory " + dir.string());
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw std::invalid_argument(flag + " " + path + ": cannot write in " + dir.string());
+}
+
 std::unique_ptr<nn::CheckpointReader> read_checkpoint(const std::string& path) {
   return path.empty() ? nullptr : std::make_unique<nn::CheckpointReader>(path);
 }
@@ -125,12 +144,15 @@ Progress run_train(const RunOptions& options, std::ostream& out,
     throw std::invalid_argument("--save-every and --server-wait must not be negative");
   if (o.save_every_s > 0 && o.save.empty() && o.resume.empty())
     throw std::invalid_argument("--save-every needs --save (or --resume)");
+  if (!(o.report_every_s > 0)) throw std::invalid_argument("--progress-every must be positive");
   const auto reader = read_checkpoint(o.resume.empty() ? o.load : o.resume);
   RunState state;
   if (!o.resume.empty()) {
     state = run_state_of(*reader);
     if (o.save.empty()) o.save = o.resume;
   }
+  check_writable(o.save, "--save");
+  check_writable(o.log, "--log");
 
   Recovery recovery;
   recovery.wait = std::chrono::milliseconds(static_cast<std::int64_t>(o.server_wait_s * 1000));
@@ -250,6 +272,8 @@ void record_episode(const RunOptions& o, std::ostream& out) {
 
 std::vector<EpisodeResult> run_eval(const RunOptions& o, std::ostream& out) {
   if (o.episodes < 1) throw std::invalid_argument("--episodes must be at least 1");
+  check_writable(o.csv, "--csv");
+  check_writable(o.record, "--record");
   RunOptions eo = o;
   eo.envs = std::min(o.envs, o.episodes);
   Connection c(eo);

@@ -6,6 +6,7 @@
 #include <deque>
 #include <mutex>
 #include <random>
+#include <stdexcept>
 #include <utility>
 #include <zmq.hpp>
 
@@ -70,7 +71,13 @@ struct Client::Impl {
       socket.set(zmq::sockopt::curve_publickey, options.curve_public_key);
       socket.set(zmq::sockopt::curve_secretkey, options.curve_secret_key);
     }
-    socket.connect(endpoint);
+    try {
+      socket.connect(endpoint);
+    } catch (const zmq::error_t& e) {
+      // ZeroMQ says only "Invalid argument": name what was wrong with what.
+      throw std::invalid_argument("svc client: cannot connect to '" + endpoint + "': " + e.what() +
+                                  " (expected tcp://HOST:PORT, e.g. tcp://127.0.0.1:5555)");
+    }
   }
 
   // Lazy Pirate: the old socket may hold a half-sent request or a reply that will never

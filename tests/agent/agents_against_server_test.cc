@@ -325,6 +325,44 @@ TEST_CASE("eval refuses a checkpoint of another algorithm or a corrupt one") {
   fs::remove(o.save);
 }
 
+TEST_CASE("train and eval check their output paths before the work, and svc-a2c its memory") {
+  test::LocalServer server;
+  const std::string nowhere = temp_path("no_such_dir") + "/out";
+  std::ostringstream out;
+  RunOptions t = server.options("a2c");
+  t.envs = 2;
+  t.steps = 1'000'000'000;  // it would train for hours: the error must come first
+  t.save = nowhere + ".ckpt";
+  REQUIRE_THROWS_WITH(run_train(t, out), Catch::Contains("--save " + t.save + ": no directory"));
+  t.save.clear();
+  t.log = fs::temp_directory_path().string();
+  REQUIRE_THROWS_WITH(run_train(t, out), Catch::Contains("is a directory"));
+  t.log.clear();
+  t.report_every_s = 0;
+  REQUIRE_THROWS_WITH(run_train(t, out), Catch::Contains("--progress-every must be positive"));
+
+  RunOptions e = server.options("random");
+  e.episodes = 1;
+  e.csv = nowhere + ".csv";
+  std::ostringstream eval_out;
+  REQUIRE_THROWS_WITH(run_eval(e, eval_out), Catch::Contains("--csv " + e.csv + ": no directory"));
+  e.csv.clear();
+  e.record = nowhere + ".gif";
+  REQUIRE_THROWS_WITH(run_eval(e, eval_out), Catch::Contains("--record " + e.record));
+  CHECK(eval_out.str().empty());  // no summary: nothing was evaluated before the error
+
+  // A replay memory smaller than what its first update waits for would never learn.
+  RunOptions small = server.options("svc-a2c");
+  small.steps = 100;
+  small.parameters.set("memory=1000");
+  REQUIRE_THROWS_WITH(run_train(small, out),
+                      Catch::Contains("memory 1000 is smaller than the 2000 samples"));
+  RunOptions narrow = server.options("a2c");
+  narrow.steps = 100;
+  narrow.parameters.set("hidden1=0");
+  REQUIRE_THROWS_WITH(run_train(narrow, out), Catch::Contains("hidden1: 0 is not between"));
+}
+
 TEST_CASE("svc-agent saves a checkpoint when interrupted by SIGINT") {
   test::LocalServer server;
   const std::string ckpt = temp_path("sigint.ckpt");

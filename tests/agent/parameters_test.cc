@@ -19,3 +19,20 @@ TEST_CASE("Parameters: defaults, given values, typos and the round trip through 
   bad.set("lr=abc");
   REQUIRE_THROWS_AS(bad.number("lr", 1), std::invalid_argument);
 }
+
+TEST_CASE("Parameters refuse non-finite numbers, integers out of range, and name them") {
+  Parameters p;
+  for (const char* text : {"nan", "inf", "-inf", "NaN"}) {
+    p.set("lr", text);
+    CHECK_THROWS_WITH(p.number("lr", 1), Catch::Contains("lr") && Catch::Contains("finite"));
+  }
+  p.set("hidden2=3000000000");
+  CHECK_THROWS_WITH(p.integer("hidden2", 64),
+                    Catch::Contains("hidden2") && Catch::Contains("outside the integers"));
+  p.set("hidden1=0");
+  CHECK_THROWS_WITH(p.integer_in("hidden1", 256, 1, 65536),
+                    Catch::Contains("hidden1: 0 is not between 1 and 65536"));
+  p.set("hidden1=300");
+  CHECK(p.integer_in("hidden1", 256, 1, 65536) == 300);
+  CHECK(p.integer_in("coarse_hidden", 64, 1, 65536) == 64);  // the default is in range
+}

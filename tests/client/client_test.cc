@@ -285,6 +285,14 @@ TEST_CASE("another client's handle is PERMISSION_DENIED, and stays its owner's")
   CHECK(alice.step(h, a).infos[0].steps == 1);
 }
 
+TEST_CASE("a malformed endpoint is an error naming it and the form expected") {
+  for (const std::string endpoint : {"garbage", "tcp://127.0.0.1"}) {
+    INFO(endpoint);
+    CHECK_THROWS_WITH(svc::Client(endpoint),
+                      Catch::Contains("'" + endpoint + "'") && Catch::Contains("tcp://HOST:PORT"));
+  }
+}
+
 TEST_CASE("a call to a dead endpoint is a TimeoutError within the deadline") {
   int port;
   {

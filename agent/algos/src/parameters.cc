@@ -1,6 +1,8 @@
 #include "svc/agent/parameters.h"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 namespace svc::agent {
@@ -16,6 +18,9 @@ double parse_number(const std::string& name, const std::string& text) {
   }
   if (used == 0 || used != text.size())
     throw std::invalid_argument("parameter " + name + ": '" + text + "' is not a number");
+  // A NaN or infinite rate would train a whole run on NaN weights before anything noticed.
+  if (!std::isfinite(v))
+    throw std::invalid_argument("parameter " + name + ": '" + text + "' is not a finite number");
   return v;
 }
 
@@ -43,10 +48,23 @@ double Parameters::number(const std::string& name, double fallback) {
 
 int Parameters::integer(const std::string& name, int fallback) {
   const double v = number(name, fallback);
+  // The range first: casting a double outside int's range is undefined.
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    throw std::invalid_argument("parameter " + name + ": " + format(v) +
+                                " is outside the integers this parameter can hold");
   if (v != static_cast<double>(static_cast<int>(v)))
     throw std::invalid_argument("parameter " + name + ": expected an integer");
   used_[name] = std::to_string(static_cast<int>(v));
   return static_cast<int>(v);
+}
+
+int Parameters::integer_in(const std::string& name, int fallback, int low, int high) {
+  const int v = integer(name, fallback);
+  if (v < low || v > high)
+    throw std::invalid_argument("parameter " + name + ": " + std::to_string(v) +
+                                " is not between " + std::to_string(low) + " and " +
+                                std::to_string(high));
+  return v;
 }
 
 void Parameters::check_all_used(const std::string& algorithm) const {

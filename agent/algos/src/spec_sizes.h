@@ -78,13 +78,18 @@ inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int defa
 // units) and the coarse part (coarse_hidden, 64) - the coarse planes are dense, and a wide
 // layer over them would cost several times the rest of the network. With memory_levels 1
 // there is no coarse part, and the network is the plain one.
+// The widest layer a parameter may ask for: far above any that trains here, far below one
+// that would not fit in memory.
+constexpr int kMaxLayerWidth = 65536;
+
 inline nn::Sequential make_learner_net(const FeatureSpec& f, Parameters& p, nn::Rng& rng,
                                        int outputs, double output_gain) {
-  const int h1 = p.integer("hidden1", 256);
-  const int h2 = p.integer("hidden2", 64);
+  const int h1 = p.integer_in("hidden1", 256, 1, kMaxLayerWidth);
+  const int h2 = p.integer_in("hidden2", 64, 1, kMaxLayerWidth);
   if (f.encoding == Encoding::kMemory && f.split() < f.inputs())
-    return nn::make_split_mlp(f.inputs(), f.split(), h1, p.integer("coarse_hidden", 64), {h2},
-                              outputs, rng, output_gain);
+    return nn::make_split_mlp(f.inputs(), f.split(), h1,
+                              p.integer_in("coarse_hidden", 64, 1, kMaxLayerWidth), {h2}, outputs,
+                              rng, output_gain);
   return nn::make_mlp(f.inputs(), {h1, h2}, outputs, rng, output_gain);
 }
 

@@ -19,8 +19,8 @@ SvcA2cArchitecture architecture(AgentOptions& o, const FeatureSpec& features) {
   a.inputs = features.inputs();
   a.actions = policy_actions(o.spec, o.parameters);
   a.dropout = o.parameters.number("dropout", 0.4);
-  a.hidden1 = o.parameters.integer("hidden1", 512);
-  a.hidden2 = o.parameters.integer("hidden2", 32);
+  a.hidden1 = o.parameters.integer_in("hidden1", 512, 1, kMaxLayerWidth);
+  a.hidden2 = o.parameters.integer_in("hidden2", 32, 1, kMaxLayerWidth);
   return a;
 }
 
@@ -34,6 +34,18 @@ SvcA2c::ReplayAction replay_action(AgentOptions& o) {
 
 FeatureSpec input_features(AgentOptions& o) {
   return feature_spec(o.spec, o.parameters, 1);
+}
+
+// The replay memory's size: it must hold what the first update waits for (warmup and a
+// batch), or learning never starts.
+std::size_t replay_capacity(AgentOptions& o, int first_update) {
+  const int memory = o.parameters.integer_in("memory", 50000, 1, 100'000'000);
+  if (memory < first_update)
+    throw std::invalid_argument("svc-a2c: memory " + std::to_string(memory) +
+                                " is smaller than the " + std::to_string(first_update) +
+                                " samples the first update waits for (warmup and batch): it "
+                                "would never learn");
+  return static_cast<std::size_t>(memory);
 }
 
 }  // namespace
@@ -62,7 +74,7 @@ SvcA2c::SvcA2c(AgentOptions& o)
       target_critic_(arch_, rng_, o.seed + 31),
       actor_optimizer_({.learning_rate = o.parameters.number("actor_lr", 1e-4)}),
       critic_optimizer_({.learning_rate = o.parameters.number("critic_lr", 1e-3)}),
-      memory_(static_cast<std::size_t>(o.parameters.integer("memory", 50000)),
+      memory_(replay_capacity(o, std::max(warmup_, batch_size_)),
               static_cast<std::size_t>(observation_inputs(o.spec)), arch_.actions) {
   // The targets start as copies of the models they follow.
   nn::copy_values(target_actor_.parameters(), actor_.parameters());

@@ -31,8 +31,8 @@ from . import wire
 from ._proto import PROTOCOL_VERSION, pb
 from .batch import DecodedBatch, decode_batch
 from .curve import CurveKeys
-from .errors import (FailedPreconditionError, ProtocolError, ProtocolVersionError, SvcError,
-                     SvcTimeout, error_from_code)
+from .errors import (FailedPreconditionError, InvalidArgumentError, ProtocolError,
+                     ProtocolVersionError, SvcError, SvcTimeout, error_from_code)
 
 __all__ = ["Connection", "PendingCall", "DEFAULT_ADDRESS", "CLIENT_NAME"]
 
@@ -110,7 +110,14 @@ class Connection:
             sock.setsockopt(zmq.ROUTING_ID, self.routing_id)
             if self.curve is not None:
                 self.curve.apply(sock)
-            sock.connect(self.address)
+            try:
+                sock.connect(self.address)
+            except zmq.ZMQError as e:
+                sock.close()
+                # ZeroMQ says only "Invalid argument": name what was wrong with what.
+                raise InvalidArgumentError(
+                    f"cannot connect to {self.address!r}: {e} (expected tcp://HOST:PORT, "
+                    "e.g. tcp://127.0.0.1:5555)") from e
             self._socket = sock
             self._receive_timeout = -1  # ZeroMQ's default: ZMQ_RCVTIMEO not set yet
             self._said_hello = False

@@ -57,8 +57,14 @@ sim::Config to_sim_config(const v1::EnvConfig& in) {
 #undef SVC_ENUM
   if (in.has_map_data()) {
     c.map_data = in.map_data();
-    // A map sent without a generator can only mean "use this map".
-    if (!in.has_generator()) c.generator = sim::Generator::kFile;
+    // A map sent without a generator can only mean "use this map"; with another generator
+    // it would be ignored, and the client would play maps it never asked for.
+    if (!in.has_generator() || in.generator() == 0)
+      c.generator = sim::Generator::kFile;
+    else if (c.generator != sim::Generator::kFile)
+      throw RequestError(v1::Error::INVALID_ARGUMENT, "config.map_data",
+                         "map_data is a map for GENERATOR_FILE, but config.generator names "
+                         "another generator, which would ignore it: drop one of the two");
   }
   if (c.generator == sim::Generator::kFile && c.map_data.empty()) {
     throw RequestError(v1::Error::INVALID_ARGUMENT, "config.map_data",

@@ -2,6 +2,7 @@
 // pixel the start) or a text map (`#` wall, `.` clean, `d` dirt, `B` heavy dirt, `R` start).
 // Every way a file can be wrong is a MapError that says where.
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -16,8 +17,9 @@ namespace {
 
 constexpr std::string_view kPngSignature = "\x89PNG\r\n\x1a\n";
 
+// Counted from 1, as a text map's lines and columns are and as an editor shows them.
 std::string where(int row, int col) {
-  return "row " + std::to_string(row) + ", column " + std::to_string(col);
+  return "row " + std::to_string(row + 1) + ", column " + std::to_string(col + 1);
 }
 
 // The checks every map must pass, whatever its format.
@@ -94,8 +96,9 @@ Map parse_text(std::string_view text) {
           break;
         default: {
           const auto byte = static_cast<unsigned char>(line[c]);
-          std::string shown =
-              byte >= 32 && byte < 127 ? std::string(1, line[c]) : "\\x" + std::to_string(byte);
+          char hex[8];
+          std::snprintf(hex, sizeof hex, "\\x%02X", byte);
+          const std::string shown = byte >= 32 && byte < 127 ? std::string(1, line[c]) : hex;
           throw MapError("unknown character '" + shown + "' at line " + std::to_string(r + 1) +
                          ", column " + std::to_string(c + 1) + " (expected # . d B R)");
         }

@@ -235,6 +235,33 @@ TEST_CASE("train --resume restores the agent exactly and trains on exactly as it
   }
 }
 
+TEST_CASE("train --resume keeps the run's environment, changing only the fields given") {
+  test::LocalServer server;
+  const std::string ckpt = temp_path("env.ckpt");
+  const std::string endpoint = server.process.endpoint();
+  {
+    test::AgentProcess first({"train", "--algo", "a2c", "--connect", endpoint, "--height", "12",
+                              "--width", "12", "--max-steps", "50", "--collision", "bump", "--envs",
+                              "2", "--steps", "200", "--save", ckpt});
+    const auto code = first.wait(60s);
+    INFO(first.output());
+    REQUIRE(code == 0);
+  }
+  // Only the episodes' length changes: the map size, the walls' rule and the rest are the run's.
+  test::AgentProcess resumed(
+      {"train", "--resume", ckpt, "--connect", endpoint, "--max-steps", "60", "--steps", "400"});
+  const auto code = resumed.wait(60s);
+  INFO(resumed.output());
+  REQUIRE(code == 0);
+  const RunSettings s = run_settings_of(svc::nn::CheckpointReader(ckpt));
+  CHECK(s.config.height() == 12);
+  CHECK(s.config.width() == 12);
+  CHECK(s.config.max_steps() == 60);
+  CHECK(s.config.collision() == svc::v1::COLLISION_BUMP);
+  CHECK(s.envs == 2);
+  fs::remove(ckpt);
+}
+
 TEST_CASE("train --resume refuses what it cannot continue, clearly") {
   test::LocalServer server;
   const std::string ckpt = temp_path("no_run.ckpt");

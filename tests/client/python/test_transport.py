@@ -69,6 +69,13 @@ class DeadlineTest(unittest.TestCase):
                              "the fresh socket must keep the routing id (handles are tied to it)")
             self.assertEqual(conn.reconnects, 1)
 
+    def test_malformed_address_is_an_invalid_argument_naming_it(self) -> None:
+        for address in ("garbage", "tcp://127.0.0.1"):
+            with self.assertRaises(InvalidArgumentError) as caught:
+                Connection(address, timeout=0.5)
+            self.assertIn(repr(address), str(caught.exception))
+            self.assertIn("tcp://HOST:PORT", str(caught.exception))
+
     def test_bad_timeout_is_rejected(self) -> None:
         with self.assertRaises(ValueError):
             Connection(dead_address(), timeout=0, connect=False)

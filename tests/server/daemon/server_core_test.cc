@@ -375,6 +375,12 @@ TEST_CASE("a bad configuration is INVALID_ARGUMENT naming config.<field>") {
       {"config.collision", [](v1::EnvConfig& x) { x.set_collision(v1::Collision(5)); }},
       {"config.map_data", [](v1::EnvConfig& x) { x.set_generator(v1::GENERATOR_FILE); }},
       {"config.map_data", [](v1::EnvConfig& x) { x.set_map_data("not a map at all\x01"); }},
+      // A map with another generator named: it would be ignored, so it is refused.
+      {"config.map_data",
+       [](v1::EnvConfig& x) {
+         x.set_generator(v1::GENERATOR_PAPER);
+         x.set_map_data("#########\n#R.....d#\n#########\n");
+       }},
       {"config.reward_dirt",
        [](v1::EnvConfig& x) { x.set_reward_dirt(std::numeric_limits<double>::quiet_NaN()); }},
   };

@@ -93,7 +93,13 @@ TEST_CASE("bad map files are clear errors", "[map][file]") {
              Catch::Contains("unknown character 'x' at line 2, column 5"));
   CHECK_THAT(map_error(kText.substr(0, 11) + "#R..dR...#\n" + kText.substr(22)),
              Catch::Contains("second start"));
-  CHECK_THAT(map_error("#.########\n" + kText.substr(11)), Catch::Contains("border must be wall"));
+  // Positions count from 1 in every message, as the lines and columns of a text map do.
+  CHECK_THAT(map_error("#.########\n" + kText.substr(11)),
+             Catch::Contains("border must be wall, but row 1, column 2 is"));
+  CHECK_THAT(map_error(kText.substr(0, 11) + "#R..\x1b" + "d...#\n" + kText.substr(22)),
+             Catch::Contains("unknown character '\\x1B' at line 2, column 5"));
+  CHECK_THAT(map_error(kText.substr(0, 11) + "#R..\xc3" + "d...#\n" + kText.substr(22)),
+             Catch::Contains("'\\xC3'"));
   CHECK_THAT(map_error("#####\n#R..#\n#####\n"), Catch::Contains("8..1024"));
   std::string all_wall;
   for (int i = 0; i < 8; ++i) all_wall += "########\n";

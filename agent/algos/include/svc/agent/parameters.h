@@ -18,8 +18,12 @@ class Parameters {
   void set(const std::string& assignment);
   void set(const std::string& name, const std::string& value) { given_[name] = value; }
 
+  // The value given, or `fallback`; throws std::invalid_argument naming the parameter for
+  // text that is not a finite number (or not an integer in int's range).
   double number(const std::string& name, double fallback);
   int integer(const std::string& name, int fallback);
+  // integer() between `low` and `high`, both included: a layer's width, a memory's size.
+  int integer_in(const std::string& name, int fallback, int low, int high);
 
   // Throws std::invalid_argument naming every given parameter nobody read.
   void check_all_used(const std::string& algorithm) const;
