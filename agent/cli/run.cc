@@ -187,12 +187,16 @@ Progress run_train(const RunOptions& options, std::ostream& out,
     t.save_every_s = o.save_every_s;
     t.save = save;
   }
+  // A run stopped before its first step has learned nothing: it must not replace the file
+  // --save names (another run's checkpoint, or the one it resumes) with its untrained agent.
+  const std::uint64_t first_step = state.steps;
+  auto learned = [&] { return state.steps > first_step; };
   Progress p;
   try {
     p = train(*agent, env, t, state);
   } catch (...) {
     // Whatever went wrong, what was learned up to the last step is kept.
-    if (!o.save.empty()) {
+    if (!o.save.empty() && learned()) {
       try {
         save(state);
         out << "[" << o.algo << "] error at step " << state.steps << ": saved " << o.save << "\n";
@@ -200,10 +204,18 @@ Progress run_train(const RunOptions& options, std::ostream& out,
         out << "[" << o.algo << "] error at step " << state.steps
             << ", and not saved: " << not_saved.what() << "\n";
       }
+    } else if (!o.save.empty()) {
+      out << "[" << o.algo << "] error before the run's first step: " << o.save
+          << " left as it was\n";
     }
     throw;
   }
-  if (interrupted && interrupted->load()) out << "interrupted: saving the checkpoint\n";
+  const bool stopped = interrupted && interrupted->load();
+  if (!o.save.empty() && stopped && !learned()) {
+    out << "interrupted before the run's first step: " << o.save << " left as it was\n";
+    return p;
+  }
+  if (stopped) out << "interrupted: saving the checkpoint\n";
   if (!o.save.empty()) {
     save(state);
     out << "saved " << o.save << "\n";

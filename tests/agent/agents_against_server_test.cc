@@ -4,11 +4,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <thread>
 
@@ -361,6 +363,37 @@ TEST_CASE("train and eval check their output paths before the work, and svc-a2c 
   narrow.steps = 100;
   narrow.parameters.set("hidden1=0");
   REQUIRE_THROWS_WITH(run_train(narrow, out), Catch::Contains("hidden1: 0 is not between"));
+}
+
+TEST_CASE("a run stopped before its first step leaves the --save file as it was") {
+  test::LocalServer server;
+  const std::string ckpt = temp_path("kept.ckpt");
+  std::ostringstream out;
+  RunOptions first = server.options("a2c");
+  first.envs = 2;
+  first.steps = 200;
+  first.save = ckpt;
+  run_train(first, out);
+  const auto before = fs::last_write_time(ckpt);
+  const std::string bytes = [&] {
+    std::ifstream in(ckpt, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+
+  // Another run, untrained, told to save there and interrupted before it took a step.
+  RunOptions second = server.options("a2c");
+  second.envs = 2;
+  second.seed = 99;
+  second.steps = 200;
+  second.save = ckpt;
+  const std::atomic<bool> stop{true};
+  std::ostringstream second_out;
+  REQUIRE(run_train(second, second_out, &stop).steps == 0);
+  CHECK_THAT(second_out.str(), Catch::Contains("left as it was"));
+  std::ifstream in(ckpt, std::ios::binary);
+  CHECK(std::string(std::istreambuf_iterator<char>(in), {}) == bytes);
+  CHECK(fs::last_write_time(ckpt) == before);
+  fs::remove(ckpt);
 }
 
 TEST_CASE("svc-agent saves a checkpoint when interrupted by SIGINT") {
