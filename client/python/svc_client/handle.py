@@ -6,6 +6,7 @@ the wire logic - request building, batch decoding, the spec - lives in one place
 
 from __future__ import annotations
 
+import operator
 import secrets
 from typing import Any, Iterable, Optional, Sequence, Tuple
 
@@ -71,7 +72,7 @@ class RemoteHandle:
         if seed is not None:
             request.seed = _seed_value(seed)
         if copies is not None:
-            request.copies.extend(int(c) for c in copies)
+            request.copies.extend(self._copy_index(c, "copies") for c in copies)
         if seeds is not None:
             request.seeds.extend(_seed_value(s, "seeds") for s in seeds)
         pending = self.connection.send(pb.Request(reset=request), "reset")
@@ -116,6 +117,10 @@ class RemoteHandle:
                 f"expected {self.num_copies} actions, got an array of shape {actions.shape}",
                 field="actions")
         if actions.dtype != _UINT8:
+            if not (np.issubdtype(actions.dtype, np.number) or actions.dtype == np.bool_):
+                raise InvalidArgumentError(
+                    f"actions must be integers, got {actions.dtype} values {actions}",
+                    field="actions")
             if not np.issubdtype(actions.dtype, np.integer):
                 if not np.all(np.mod(actions, 1) == 0):
                     raise InvalidArgumentError("actions must be integers", field="actions")
@@ -134,7 +139,8 @@ class RemoteHandle:
 
     def render(self, copy: int = 0) -> np.ndarray:
         """The Figure 3 picture of one copy as uint8[H, W, 3] (raw RGB on the wire)."""
-        request = pb.RenderRequest(handle=self.handle, copy=copy, format=pb.RENDER_FORMAT_RGB)
+        request = pb.RenderRequest(handle=self.handle, copy=self._copy_index(copy, "copy"),
+                                   format=pb.RENDER_FORMAT_RGB)
         reply = self.connection.call(pb.Request(render=request), "render")
         channels = reply.channels or 3
         if reply.format != pb.RENDER_FORMAT_RGB or \
@@ -158,6 +164,19 @@ class RemoteHandle:
                                  timeout=min(self.connection.timeout, 2.0))
         except SvcError:  # SvcTimeout, NOT_FOUND after a restart: nothing left to close
             pass
+
+    def _copy_index(self, copy: Any, field: str) -> int:
+        """A copy's index, checked here: protobuf would say only "Value out of range"."""
+        try:
+            index = operator.index(copy)
+        except TypeError:
+            raise InvalidArgumentError(f"a copy is an integer index, got {copy!r}",
+                                       field=field) from None
+        if not 0 <= index < self.num_copies:
+            raise InvalidArgumentError(
+                f"copy {index} is not one of the {self.num_copies} copies (0..{self.num_copies - 1})",
+                field=field)
+        return index
 
     @staticmethod
     def to_actions(actions: Any, count: int) -> np.ndarray:

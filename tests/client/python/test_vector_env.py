@@ -6,9 +6,10 @@ import unittest
 
 import numpy as np
 
-from svc_client import (FailedPreconditionError, InvalidArgumentError, SvcEnv, SvcVectorEnv,
-                        UnimplementedError)
+from svc_client import (Connection, FailedPreconditionError, InvalidArgumentError, SvcEnv,
+                        SvcVectorEnv, UnimplementedError)
 from svc_client._proto import pb
+from svc_client.handle import RemoteHandle
 
 from svc_testing import SPEC_INFO_KEYS, FakePeer, ModuleServer, hello_reply
 
@@ -76,6 +77,27 @@ class ShapesTest(unittest.TestCase):
             with self.assertRaises(InvalidArgumentError) as caught:
                 envs.step([0, 0, 0])
             self.assertEqual(caught.exception.field, "actions")
+
+    def test_actions_and_copies_of_the_wrong_kind_are_invalid_arguments(self) -> None:
+        with SvcVectorEnv(address(), 2, seed=1, height=12, width=12) as envs:
+            envs.reset()
+            for bad in (["UP", "UP"], [None, 0]):
+                with self.assertRaises(InvalidArgumentError) as caught:
+                    envs.step(bad)
+                self.assertEqual(caught.exception.field, "actions")
+            envs.step([0, 0])  # and the env goes on
+        # The handle layer under both envs: copy indices are checked before protobuf sees them.
+        with Connection(address()) as connection:
+            config = pb.EnvConfig(height=12, width=12)
+            handle = RemoteHandle(connection, config, 2, 1, pb.AUTORESET_MODE_NEXT_STEP)
+            for copies in ([-1], [2], ["0"]):
+                with self.assertRaises(InvalidArgumentError) as caught:
+                    handle.reset(copies=copies)
+                self.assertEqual(caught.exception.field, "copies")
+            with self.assertRaises(InvalidArgumentError) as caught:
+                handle.render(-1)
+            self.assertEqual(caught.exception.field, "copy")
+            self.assertEqual(handle.reset(copies=[1]).observations.shape[0], 2)
 
     def test_render_gives_one_frame_per_copy(self) -> None:
         with SvcVectorEnv(address(), 2, seed=1, render_mode="rgb_array", cell_px=2,
