@@ -1,6 +1,7 @@
 #include <cctype>
 #include <charconv>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -66,10 +67,16 @@ std::string enum_choices(const google::protobuf::EnumDescriptor* e) {
 
 void set_config_field(v1::EnvConfig& config, const std::string& name, const std::string& value) {
   if (name == "map_file") {
+    // A directory opens as a stream and reads as nothing: said here, not as an empty map.
+    std::error_code ec;
+    if (std::filesystem::is_directory(value, ec))
+      throw std::invalid_argument("config.map_file: '" + value + "' is a directory, not a map");
     std::ifstream in(value, std::ios::binary);
     if (!in) throw std::invalid_argument("config.map_file: cannot read '" + value + "'");
     std::stringstream bytes;
     bytes << in.rdbuf();
+    if (bytes.str().empty())
+      throw std::invalid_argument("config.map_file: '" + value + "' is empty");
     config.set_map_data(bytes.str());
     if (!config.has_generator()) config.set_generator(v1::GENERATOR_FILE);
     return;

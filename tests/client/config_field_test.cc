@@ -48,6 +48,8 @@ TEST_CASE("unknown fields and bad values are invalid_argument naming the field")
   CHECK_THAT(message("reward_dirt", "lots"), Catch::Contains("config.reward_dirt"));
   CHECK_THAT(message("generator", "maze"), Catch::Contains("GENERATOR_ROOMS"));
   CHECK_THAT(message("map_file", "/no/such/map.txt"), Catch::Contains("map_file"));
+  CHECK_THAT(message("map_file", "/tmp"), Catch::Contains("'/tmp' is a directory, not a map"));
+  CHECK_THAT(message("map_file", "/dev/null"), Catch::Contains("'/dev/null' is empty"));
   CHECK_THROWS_AS(svc::parse_autoreset_mode("sometimes"), std::invalid_argument);
   CHECK_FALSE(c.has_height());
 }
