@@ -71,7 +71,9 @@ void apply_env_flags(svc::v1::EnvConfig& config, const EnvFlags& f) {
 
 // --resume continues the checkpoint's run: what the command line does not say comes from it,
 // field by field for the environment (--max-steps 60 changes the episodes' length and keeps
-// the run's map size, generator and the rest).
+// the run's map size, generator and the rest). The map's source is one setting: a generator
+// or a map file given replaces the run's pair (a file map does not go on under --generator
+// paper, nor the run's generator under --set map_file=...).
 void take_run_settings(svc::agent::RunOptions& o, const CLI::App& cmd, const EnvFlags& f) {
   const svc::nn::CheckpointReader reader(o.resume);
   const svc::agent::RunSettings s = svc::agent::run_settings_of(reader);
@@ -80,6 +82,12 @@ void take_run_settings(svc::agent::RunOptions& o, const CLI::App& cmd, const Env
   if (cmd.count("--seed") == 0) o.seed = s.seed;
   if (cmd.count("--steps") == 0) o.steps = s.target_steps;
   o.config = s.config;
+  svc::v1::EnvConfig given;
+  apply_env_flags(given, f);
+  if (given.has_generator() || given.has_map_data()) {
+    o.config.clear_generator();
+    o.config.clear_map_data();
+  }
   apply_env_flags(o.config, f);
 }
 
@@ -134,7 +142,8 @@ int main(int argc, char** argv) {
                 "environment steps, all copies together, in the whole run (a resumed one too)")
       ->capture_default_str();
   t->add_option("--save", train.save,
-                "checkpoint to write at the end, on SIGINT and before exiting on an error");
+                "checkpoint to write at the end, on SIGINT and before exiting on an error "
+                "(not by a run stopped before its first step: it leaves the file as it was)");
   auto* load =
       t->add_option("--load", train.load,
                     "start a new run from this checkpoint's weights, optimiser state and update "

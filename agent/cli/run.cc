@@ -87,6 +87,11 @@ void check_writable(const std::string& path, const std::string& flag) {
   std::error_code ec;
   if (fs::is_directory(p, ec))
     throw std::invalid_argument(flag + " " + path + ": is a directory, not a file");
+  if (fs::exists(p, ec) && !fs::is_regular_file(p, ec)) {  // /dev/stdout, a pipe: written in place
+    if (::access(path.c_str(), W_OK) != 0)
+      throw std::invalid_argument(flag + " " + path + ": cannot write to it");
+    return;
+  }
   if (!fs::is_directory(dir, ec))
     throw std::invalid_argument(flag + " " + path + ": no directory " + dir.string());
   if (::access(dir.c_str(), W_OK) != 0)

@@ -54,11 +54,12 @@ int main(int argc, char** argv) {
     std::vector<std::string> parameters;
     std::uint64_t fill_steps;  // vector steps observed before measuring
   };
-  // The full memory is filled without learning (warmup beyond it): only its size matters here.
+  // The full memory is filled without learning: the warmup is the whole memory, which the
+  // last observed step fills, and no learn() comes after it. Only its size matters here.
   const Case cases[] = {{"a2c", "a2c", {}, 250},
                         {"reinforce", "reinforce", {}, 250},
-                        {"svc_a2c_memory_empty", "svc-a2c", {"warmup=1000000000"}, 0},
-                        {"svc_a2c_memory_full", "svc-a2c", {"warmup=1000000000"}, 50000 / kCopies}};
+                        {"svc_a2c_memory_empty", "svc-a2c", {"warmup=50000"}, 0},
+                        {"svc_a2c_memory_full", "svc-a2c", {"warmup=50000"}, 50000 / kCopies}};
   for (const Case& c : cases) {
     svc::agent::AgentOptions o;
     o.spec = env.spec();

@@ -168,6 +168,8 @@ class RemoteHandle:
     def _copy_index(self, copy: Any, field: str) -> int:
         """A copy's index, checked here: protobuf would say only "Value out of range"."""
         try:
+            if isinstance(copy, (bool, np.bool_)):
+                raise TypeError
             index = operator.index(copy)
         except TypeError:
             raise InvalidArgumentError(f"a copy is an integer index, got {copy!r}",

@@ -262,6 +262,46 @@ TEST_CASE("train --resume keeps the run's environment, changing only the fields 
   fs::remove(ckpt);
 }
 
+TEST_CASE("train --resume: a generator or a map file given replaces the run's map source") {
+  test::LocalServer server;
+  const std::string ckpt = temp_path("source.ckpt"), map = temp_path("room.txt");
+  std::ofstream(map) << "##########\n#R.dddd..#\n#..dBdd..#\n#........#\n"
+                     << "#dd....dd#\n#dd....dd#\n#........#\n##########\n";
+  const std::string endpoint = server.process.endpoint();
+  auto train = [&](std::vector<std::string> args) {
+    test::AgentProcess agent(args);
+    const auto code = agent.wait(60s);
+    INFO(agent.output());
+    REQUIRE(code == 0);
+    return run_settings_of(svc::nn::CheckpointReader(ckpt)).config;
+  };
+  svc::v1::EnvConfig c =
+      train({"train", "--algo", "a2c", "--connect", endpoint, "--set", "map_file=" + map,
+             "--max-steps", "50", "--envs", "2", "--steps", "200", "--save", ckpt});
+  REQUIRE(c.generator() == svc::v1::GENERATOR_FILE);
+  const std::string bytes = c.map_data();
+  REQUIRE_FALSE(bytes.empty());
+  // Nothing about the map given: the run's map goes on.
+  c = train(
+      {"train", "--resume", ckpt, "--connect", endpoint, "--max-steps", "40", "--steps", "400"});
+  CHECK(c.generator() == svc::v1::GENERATOR_FILE);
+  CHECK(c.map_data() == bytes);
+  // Another generator: the file map does not go with it (the server would refuse the pair).
+  c = train({"train", "--resume", ckpt, "--connect", endpoint, "--generator", "paper", "--height",
+             "12", "--width", "12", "--steps", "600"});
+  CHECK(c.generator() == svc::v1::GENERATOR_PAPER);
+  CHECK_FALSE(c.has_map_data());
+  CHECK(c.height() == 12);
+  // And a map file again: the file generator with it, not the run's paper maps.
+  c = train({"train", "--resume", ckpt, "--connect", endpoint, "--set", "map_file=" + map,
+             "--steps", "800"});
+  CHECK(c.generator() == svc::v1::GENERATOR_FILE);
+  CHECK(c.map_data() == bytes);
+  CHECK(c.max_steps() == 40);  // the fields not given are still the run's
+  fs::remove(ckpt);
+  fs::remove(map);
+}
+
 TEST_CASE("train --resume refuses what it cannot continue, clearly") {
   test::LocalServer server;
   const std::string ckpt = temp_path("no_run.ckpt");

@@ -375,12 +375,6 @@ TEST_CASE("a bad configuration is INVALID_ARGUMENT naming config.<field>") {
       {"config.collision", [](v1::EnvConfig& x) { x.set_collision(v1::Collision(5)); }},
       {"config.map_data", [](v1::EnvConfig& x) { x.set_generator(v1::GENERATOR_FILE); }},
       {"config.map_data", [](v1::EnvConfig& x) { x.set_map_data("not a map at all\x01"); }},
-      // A map with another generator named: it would be ignored, so it is refused.
-      {"config.map_data",
-       [](v1::EnvConfig& x) {
-         x.set_generator(v1::GENERATOR_PAPER);
-         x.set_map_data("#########\n#R.....d#\n#########\n");
-       }},
       {"config.reward_dirt",
        [](v1::EnvConfig& x) { x.set_reward_dirt(std::numeric_limits<double>::quiet_NaN()); }},
   };
@@ -422,6 +416,21 @@ TEST_CASE("a text map in map_data is served, its size overriding height and widt
   const v1::Response reset = c.reset(response.make().handle());
   REQUIRE(reset.has_reset());
   CHECK(reset.reset().batch().infos().initial_dirt(0) == 15);
+
+  // The same valid map with another generator named would be ignored: it is refused, saying
+  // why, and nothing is made.
+  for (const auto other : {v1::GENERATOR_PAPER, v1::GENERATOR_ROOMS}) {
+    v1::Request both;
+    *both.mutable_make()->mutable_config() = config;
+    both.mutable_make()->mutable_config()->set_generator(other);
+    const v1::Response refused = c.send(both);
+    INFO(refused.DebugString());
+    REQUIRE(refused.has_error());
+    CHECK(refused.error().code() == v1::Error::INVALID_ARGUMENT);
+    CHECK(refused.error().field() == "config.map_data");
+    CHECK_THAT(refused.error().message(), Catch::Contains("names another generator"));
+  }
+  CHECK(c.core.handles().size() == 1);
 }
 
 TEST_CASE("limits are RESOURCE_EXHAUSTED, and freeing copies makes room again") {
