@@ -81,14 +81,14 @@ void take_run_settings(svc::agent::RunOptions& o, const CLI::App& cmd, const Env
   if (cmd.count("--envs") == 0) o.envs = s.envs;
   if (cmd.count("--seed") == 0) o.seed = s.seed;
   if (cmd.count("--steps") == 0) o.steps = s.target_steps;
-  o.config = s.config;
-  svc::v1::EnvConfig given;
+  svc::v1::EnvConfig given;  // only the fields the flags set (a map file read once)
   apply_env_flags(given, f);
+  o.config = s.config;
   if (given.has_generator() || given.has_map_data()) {
     o.config.clear_generator();
     o.config.clear_map_data();
   }
-  apply_env_flags(o.config, f);
+  o.config.MergeFrom(given);
 }
 
 void add_common(CLI::App& cmd, svc::agent::RunOptions& o, EnvFlags& f) {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "svc/client/client.h"
 
@@ -75,9 +76,9 @@ void set_config_field(v1::EnvConfig& config, const std::string& name, const std:
     if (!in) throw std::invalid_argument("config.map_file: cannot read '" + value + "'");
     std::stringstream bytes;
     bytes << in.rdbuf();
-    if (bytes.str().empty())
-      throw std::invalid_argument("config.map_file: '" + value + "' is empty");
-    config.set_map_data(bytes.str());
+    std::string map = bytes.str();
+    if (map.empty()) throw std::invalid_argument("config.map_file: '" + value + "' is empty");
+    config.set_map_data(std::move(map));
     if (!config.has_generator()) config.set_generator(v1::GENERATOR_FILE);
     return;
   }

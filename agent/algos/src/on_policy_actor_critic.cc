@@ -232,11 +232,12 @@ void OnPolicyActorCritic::clip_and_step() {
     for (std::size_t i = first; i < last; ++i) sq += squares[i];
     return std::sqrt(sq);
   };
-  nn::Scalar actor_scale = nn::clip_scale(norm(0, params.size()), max_grad_norm_);
-  nn::Scalar critic_scale = actor_scale;
+  nn::Scalar actor_scale, critic_scale;
   if (clip_separately_) {
     actor_scale = nn::clip_scale(norm(0, split), max_grad_norm_);
     critic_scale = nn::clip_scale(norm(split, params.size()), max_grad_norm_);
+  } else {
+    actor_scale = critic_scale = nn::clip_scale(norm(0, params.size()), max_grad_norm_);
   }
   optimizer_->begin_step(params);
   side_by_side([&] { optimizer_->step_part(params, split, params.size(), critic_scale); },
