@@ -15,6 +15,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
+#include <string_view>
 #include <thread>
 
 #include "run.h"
@@ -67,6 +68,14 @@ void apply_env_flags(svc::v1::EnvConfig& config, const EnvFlags& f) {
     if (eq == std::string::npos) throw CLI::ValidationError("--set", "expected name=value: " + s);
     svc::set_config_field(config, s.substr(0, eq), s.substr(eq + 1));
   }
+}
+
+// The map file a subcommand's flags read (the last --set map_file=...), or "".
+std::string map_file_of(const EnvFlags& f) {
+  std::string file;
+  for (const auto& s : f.sets)
+    if (s.rfind("map_file=", 0) == 0) file = s.substr(std::string_view("map_file=").size());
+  return file;
 }
 
 // --resume continues the checkpoint's run: what the command line does not say comes from it,
@@ -206,6 +215,14 @@ int main(int argc, char** argv) {
   } catch (const svc::nn::CheckpointError& err) {
     std::cerr << "svc-agent: checkpoint error: " << err.what() << "\n";
     return 2;
+  } catch (const svc::ServerError& err) {
+    // The server judges the map's bytes (config.map_data): the user gave a file's name.
+    const std::string file = map_file_of(t->parsed() ? train_flags : eval_flags);
+    std::cerr << "svc-agent: " << err.what();
+    if (err.field() == "config.map_data" && !file.empty())
+      std::cerr << " (the map read from map_file '" << file << "')";
+    std::cerr << "\n";
+    return g_interrupted ? 130 : 1;
   } catch (const svc::agent::ServerLostError& err) {
     std::cerr << "svc-agent: " << err.what() << "\n";
     return g_interrupted ? 130 : 3;

@@ -21,7 +21,7 @@ add_executable(svc_agent_tests agents_against_server_test.cc parameters_test.cc
   algos/features_test.cc algos/categorical_test.cc algos/update_lag_test.cc
   algos/gradient_clipping_test.cc
   cli/agent_process.cc
-  cli/train_resume_test.cc)
+  cli/main_test.cc cli/train_resume_test.cc)
 target_include_directories(svc_agent_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(svc_agent_tests PRIVATE svc_agent_test_support svc_warnings)

@@ -37,18 +37,9 @@ Learned after_first_update(const test::LocalServer& server, bool separately, dou
     if (record) {
       world.step(agent.get(), acted);
       actions.push_back(acted);
-      continue;
+    } else {
+      world.replay(agent.get(), actions[static_cast<std::size_t>(t)]);  // its own choice not taken
     }
-    const Observations obs{world.current, kCopies, world.env.observation_size()};
-    agent->act(obs, acted);  // its own choice is not taken
-    world.env.send_step(actions[static_cast<std::size_t>(t)]);
-    agent->learn();
-    const svc::Batch& b = world.env.receive_step();
-    where_actions_led(b, world.env.observation_size(), world.next);
-    agent->observe(Transition{obs, actions[static_cast<std::size_t>(t)], b.rewards, b.terminated,
-                              b.truncated,
-                              Observations{world.next, kCopies, world.env.observation_size()}});
-    world.current = b.observations;
   }
   REQUIRE(agent->updates() == 1);
   const auto s = state_of(*agent);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
 
 #include "server_fixture.h"
@@ -23,18 +24,41 @@ struct SteppedWorld {
         copies(copies),
         current(env.reset(seed).observations) {}
 
-  // One step as the trainer takes it (learning while the server steps); `agent` null
-  // replays `actions` without an agent.
+  // One step as the trainer takes it (learning while the server steps), shown alike to every
+  // learner in `learners`: each acts on the current observations, the world takes the first
+  // one's choice (left in `actions`), each learns and then observes where it led. With no
+  // learners the world replays `actions` as given.
+  void step(std::initializer_list<Agent*> learners, std::vector<std::uint8_t>& actions) {
+    take(learners, actions, /*first_chooses=*/learners.size() > 0);
+  }
+  // `agent` null replays `actions` without an agent.
   void step(Agent* agent, std::vector<std::uint8_t>& actions) {
+    if (agent)
+      step({agent}, actions);
+    else
+      step({}, actions);
+  }
+  // `learner` acts as in step(), but the world takes `actions` (another learner's, say), and
+  // those are what it learns from.
+  void replay(Agent* learner, std::vector<std::uint8_t> actions) {
+    take({learner}, actions, /*first_chooses=*/false);
+  }
+
+ private:
+  void take(std::initializer_list<Agent*> learners, std::vector<std::uint8_t>& actions,
+            bool first_chooses) {
     const Observations obs{current, copies, env.observation_size()};
-    if (agent) agent->act(obs, actions);
+    std::vector<std::uint8_t> not_taken(actions.size());
+    for (Agent* learner : learners)
+      learner->act(obs, first_chooses && learner == *learners.begin() ? actions : not_taken);
     env.send_step(actions);
-    if (agent) agent->learn();
+    for (Agent* learner : learners) learner->learn();
     const svc::Batch& b = env.receive_step();
     where_actions_led(b, env.observation_size(), next);
-    if (agent)
-      agent->observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
-                                Observations{next, copies, env.observation_size()}});
+    const Transition taken{obs,         actions,
+                           b.rewards,   b.terminated,
+                           b.truncated, Observations{next, copies, env.observation_size()}};
+    for (Agent* learner : learners) learner->observe(taken);
     current = b.observations;
   }
 };

@@ -47,28 +47,21 @@ TEST_CASE(
   // go through the hand-over.
   config.set_collision(svc::v1::COLLISION_TERMINATE);
   config.set_max_steps(30);
-  svc::Client client(server.process.endpoint());
-  svc::RemoteVectorEnv env(client, config, kCopies, 3, svc::v1::AUTORESET_MODE_SAME_STEP);
-  auto plain = make_a2c(env.spec(), 0);
-  auto lagged = make_a2c(env.spec(), 1);
+  test::SteppedWorld world(server, config, kCopies, 3);
+  auto plain = make_a2c(world.env.spec(), 0);
+  auto lagged = make_a2c(world.env.spec(), 1);
   REQUIRE(same_network(state_of(*plain), "actor", state_of(*lagged), "acting_actor"));
 
   constexpr int kTotal = 6 * kSteps + 1;
-  std::vector<std::uint8_t> current = env.reset(3).observations, next, actions(kCopies),
-                            ignored(kCopies);
+  std::vector<std::uint8_t> actions(kCopies);
   pb::Checkpoint before = state_of(*plain);  // the plain learner's state one update ago
   int updates_checked = 0;
   for (int t = 0; t < kTotal; ++t) {
-    const Observations obs{current, kCopies, env.observation_size()};
     const double progress = static_cast<double>(t) / kTotal;
     plain->set_training_progress(progress);
     lagged->set_training_progress(progress);
-    plain->act(obs, actions);
-    lagged->act(obs, ignored);  // it learns from the plain learner's actions below
-    env.send_step(actions);
     const std::uint64_t plain_updates = plain->updates();
-    plain->learn();
-    lagged->learn();
+    world.step({plain.get(), lagged.get()}, actions);  // the lagged one learns from plain's actions
     if (plain->updates() != plain_updates) {
       const pb::Checkpoint now = state_of(*plain), lag = state_of(*lagged);  // joins its update
       CAPTURE(t);
@@ -82,14 +75,6 @@ TEST_CASE(
       before = now;
       ++updates_checked;
     }
-    const svc::Batch& b = env.receive_step();
-    where_actions_led(b, env.observation_size(), next);
-    const Transition step{obs,         actions,
-                          b.rewards,   b.terminated,
-                          b.truncated, Observations{next, kCopies, env.observation_size()}};
-    plain->observe(step);
-    lagged->observe(step);
-    current = b.observations;
   }
   REQUIRE(updates_checked == 6);
 }
