@@ -6,22 +6,20 @@
 
 namespace svc::nn {
 
-void Adam::step(const std::vector<Parameter>& params) {
-  if (m_.empty()) {
-    for (const auto& p : params) {
-      m_.push_back(Matrix::Zero(p.value->rows(), p.value->cols()));
-      v_.push_back(Matrix::Zero(p.value->rows(), p.value->cols()));
-    }
-  }
-  ++steps_;
+Adam::StepSizes Adam::step_sizes() const {
   const double t = static_cast<double>(steps_);
-  const auto b1 = static_cast<Scalar>(options_.beta1), b2 = static_cast<Scalar>(options_.beta2);
   // Bias correction folded into the step size, as in the paper's Algorithm 1 (last lines).
-  const auto lr =
-      static_cast<Scalar>(options_.learning_rate * std::sqrt(1.0 - std::pow(options_.beta2, t)) /
-                          (1.0 - std::pow(options_.beta1, t)));
-  const auto eps =
-      static_cast<Scalar>(options_.epsilon * std::sqrt(1.0 - std::pow(options_.beta2, t)));
+  const double correction = std::sqrt(1.0 - std::pow(options_.beta2, t));
+  return {static_cast<Scalar>(options_.learning_rate * correction /
+                              (1.0 - std::pow(options_.beta1, t))),
+          static_cast<Scalar>(options_.epsilon * correction)};
+}
+
+void Adam::step(const std::vector<Parameter>& params) {
+  make_averages(params);
+  ++steps_;
+  const auto b1 = static_cast<Scalar>(options_.beta1), b2 = static_cast<Scalar>(options_.beta2);
+  const auto [lr, eps] = step_sizes();
   for (std::size_t i = 0; i < params.size(); ++i) {
     const Matrix& g = *params[i].grad;
     m_[i] = b1 * m_[i] + (Scalar(1) - b1) * g;
@@ -50,13 +48,8 @@ using Column = Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>;
 
 void Adam::step_part(const std::vector<Parameter>& params, std::size_t first, std::size_t last,
                      Scalar grad_scale) {
-  const double t = static_cast<double>(steps_);
   const auto b1 = static_cast<Scalar>(options_.beta1), b2 = static_cast<Scalar>(options_.beta2);
-  const auto lr =
-      static_cast<Scalar>(options_.learning_rate * std::sqrt(1.0 - std::pow(options_.beta2, t)) /
-                          (1.0 - std::pow(options_.beta1, t)));
-  const auto eps =
-      static_cast<Scalar>(options_.epsilon * std::sqrt(1.0 - std::pow(options_.beta2, t)));
+  const auto [lr, eps] = step_sizes();
   for (std::size_t i = first; i < last; ++i) {
     Matrix& gm = *params[i].grad;
     const Eigen::Index size = gm.size();

@@ -5,8 +5,7 @@
 namespace svc::nn {
 
 void RmsProp::step(const std::vector<Parameter>& params) {
-  if (v_.empty())
-    for (const auto& p : params) v_.push_back(Matrix::Zero(p.value->rows(), p.value->cols()));
+  make_averages(params);
   ++steps_;
   const auto a = static_cast<Scalar>(options_.alpha);
   const auto lr = static_cast<Scalar>(options_.learning_rate);

@@ -28,6 +28,12 @@ class Adam : public Optimizer {
   void make_averages(const std::vector<Parameter>& params) override;
 
  private:
+  struct StepSizes {
+    Scalar learning_rate, epsilon;
+  };
+  // This step's (steps_) bias-corrected step size and epsilon.
+  StepSizes step_sizes() const;
+
   AdamOptions options_;
   std::vector<Matrix> m_, v_;
 };
