@@ -10,12 +10,6 @@
 namespace svc::agent {
 namespace {
 
-double compass_prior(AgentOptions& o) {
-  const double prior = o.parameters.number("compass_prior", 0.0);
-  if (prior < 0) throw std::invalid_argument("a2c: compass_prior must not be negative");
-  return prior;
-}
-
 // SB3's A2C defaults: n_steps, gamma, gae_lambda, lr, vf_coef, ent_coef, max_grad_norm (and the
 // salt of the initial weights' seed).
 constexpr OnPolicyDefaults kDefaults = {5, 0.99, 1.0, 7e-4, 0.5, 0.01, 0.5, 0xA2C0A2C0ULL};
@@ -24,20 +18,9 @@ constexpr OnPolicyDefaults kDefaults = {5, 0.99, 1.0, 7e-4, 0.5, 0.01, 0.5, 0xA2
 
 A2c::A2c(AgentOptions& o)
     : OnPolicyActorCritic("a2c", o, kDefaults,
-                          std::make_unique<nn::RmsProp>(
-                              nn::RmsPropOptions{.alpha = o.parameters.number("rms_alpha", 0.99),
-                                                 .epsilon = o.parameters.number("rms_eps", 1e-5)}),
-                          compass_prior(o)) {
-  if (shaping_.prior() > 0 && !features_.compass)
-    throw std::invalid_argument(
-        "a2c: compass_prior needs the memory observation's compass (--set observation=memory "
-        "--set memory_compass=1)");
-  const auto ties = o.parameters.integer("compass_ties", 0);
-  if (ties < 0 || ties > 1)
-    throw std::invalid_argument(
-        "a2c: compass_ties is 0 (favour every equally good compass move) or 1 (the first in "
-        "action order)");
-  shaping_.favour_first_only(ties == 1);
+                          std::make_unique<nn::RmsProp>(nn::RmsPropOptions{
+                              .alpha = o.parameters.number("rms_alpha", 0.99),
+                              .epsilon = o.parameters.number("rms_eps", 1e-5)})) {
   reuse_acting_pass_ = true;
 }
 

@@ -23,11 +23,18 @@ FeatureSpec sparse_features(std::string_view algorithm, AgentOptions& o) {
   return f;
 }
 
+double compass_prior(std::string_view algorithm, AgentOptions& o) {
+  const double prior = o.parameters.number("compass_prior", 0.0);
+  if (prior < 0)
+    throw std::invalid_argument(std::string(algorithm) + ": compass_prior must not be negative");
+  return prior;
+}
+
 }  // namespace
 
 OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOptions& o,
                                          const OnPolicyDefaults& d,
-                                         std::unique_ptr<nn::Optimizer> optimizer, double prior)
+                                         std::unique_ptr<nn::Optimizer> optimizer)
     : n_steps_(o.parameters.integer("n_steps", d.n_steps)),
       update_lag_(static_cast<int>(o.parameters.integer("update_lag", 0))),
       gamma_(o.parameters.number("gamma", d.gamma)),
@@ -38,7 +45,7 @@ OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOption
       reward_scale_(o.parameters.number("reward_scale", 0.1)),
       rng_(o.seed),
       features_(sparse_features(algorithm, o)),
-      shaping_(o.parameters.integer("mask_walls", 1) != 0, prior),
+      shaping_(o.parameters.integer("mask_walls", 1) != 0, compass_prior(algorithm, o)),
       algorithm_(algorithm),
       lr_(o.parameters.number("lr", d.lr)),
       isolation_shaping_(o.parameters.number("isolation_shaping", 0.0)),
@@ -56,6 +63,17 @@ OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOption
                                 "the last rollout's update runs)");
   if (isolation_shaping_ < 0)
     throw std::invalid_argument(name + ": isolation_shaping must not be negative");
+  if (shaping_.prior() > 0 && !features_.compass)
+    throw std::invalid_argument(
+        name +
+        ": compass_prior needs the memory observation's compass (--set observation=memory "
+        "--set memory_compass=1)");
+  const auto ties = o.parameters.integer("compass_ties", 0);
+  if (ties < 0 || ties > 1)
+    throw std::invalid_argument(name +
+                                ": compass_ties is 0 (favour every equally good compass move) "
+                                "or 1 (the first in action order)");
+  shaping_.favour_first_only(ties == 1);
   optimizer_->set_learning_rate(lr_);
   nn::Rng init(o.seed ^ d.init_salt);
   // A small policy head starts the policy near uniform, as SB3's and CleanRL's orthogonal

@@ -1,11 +1,11 @@
 // PPO's ratio pi_new(a|s) / pi_old(a|s) is 1 before the first optimiser step of a training:
 // the weights that acted are the weights that update. It is only 1 if act() and the update
-// shape the logits the same way - the wall mask, the STOP action, a forced STOP - so a
-// mismatch there (a mask applied when acting and not in the minibatch) shows as a ratio away
-// from 1 and clipped samples from the very first minibatch.
+// shape the logits the same way - the wall mask, the STOP action, a forced STOP, the compass
+// prior - so a mismatch there (a mask applied when acting and not in the minibatch) shows as
+// a ratio away from 1 and clipped samples from the very first minibatch.
 #include <catch2/catch.hpp>
 
-#include "server_fixture.h"
+#include "stepped_world.h"
 #include "svc/agent/ppo.h"
 
 using namespace svc::agent;
@@ -17,31 +17,30 @@ TEST_CASE("ppo's first minibatch has ratio 1: act and update shape the logits al
   // Walls end the episode and STOP is allowed: the mask, the fifth action and walled-in
   // forced STOPs all occur within the first rollout.
   config.set_collision(svc::v1::COLLISION_TERMINATE);
-  for (const bool with_stop : {false, true}) {
-    DYNAMIC_SECTION("with_stop " << with_stop) {
-      svc::Client client(server.process.endpoint());
-      svc::RemoteVectorEnv env(client, config, kCopies, 3, svc::v1::AUTORESET_MODE_SAME_STEP);
+  svc::v1::EnvConfig with_compass = config;
+  with_compass.set_observation(svc::v1::OBSERVATION_MODE_MEMORY);
+  with_compass.set_memory_compass(1);
+  const std::pair<const char*, std::vector<std::string>> cases[] = {
+      {"the four moves", {"with_stop=0"}},
+      {"with STOP", {"with_stop=1"}},
+      {"the compass prior, first tied move only",
+       {"with_stop=1", "compass_prior=3", "compass_ties=1"}},
+      {"the compass prior", {"with_stop=1", "compass_prior=3"}}};
+  for (const auto& [name, params] : cases) {
+    DYNAMIC_SECTION(name) {
+      const bool compass = params.size() > 1;
+      test::SteppedWorld world(server, compass ? with_compass : config, kCopies, 3);
       AgentOptions o;
-      o.spec = env.spec();
+      o.spec = world.env.spec();
       o.num_copies = kCopies;
       o.seed = 1;
       o.parameters.set("n_steps=" + std::to_string(kSteps));
-      o.parameters.set(with_stop ? "with_stop=1" : "with_stop=0");
+      for (const auto& p : params) o.parameters.set(p);
       auto agent = default_registry().make("ppo", o);
-      std::vector<std::uint8_t> current = env.reset(3).observations, next, actions(kCopies);
       // kSteps + 1 steps: the first rollout is complete and its update runs in the learn()
       // of the next step, as in the trainer.
-      for (int t = 0; t <= kSteps; ++t) {
-        const Observations obs{current, kCopies, env.observation_size()};
-        agent->act(obs, actions);
-        env.send_step(actions);
-        agent->learn();
-        const svc::Batch& b = env.receive_step();
-        where_actions_led(b, env.observation_size(), next);
-        agent->observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
-                                  Observations{next, kCopies, env.observation_size()}});
-        current = b.observations;
-      }
+      std::vector<std::uint8_t> actions(kCopies);
+      for (int t = 0; t <= kSteps; ++t) world.step(agent.get(), actions);
       agent->learn();
       REQUIRE(agent->updates() > 0);
       const auto& ratio = dynamic_cast<const Ppo&>(*agent).first_minibatch();

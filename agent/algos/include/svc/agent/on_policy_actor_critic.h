@@ -68,11 +68,10 @@ class OnPolicyActorCritic : public Learner {
   void load(const nn::CheckpointReader& reader) final;
 
  protected:
-  // `optimizer` steps the actor's parameters, then the critic's (parameters()); `prior` > 0
-  // is a compass prior (action_mask.h).
+  // `optimizer` steps the actor's parameters, then the critic's (parameters()). The compass
+  // prior (compass_prior > 0, compass_ties: action_mask.h) is read here, for a2c and ppo.
   OnPolicyActorCritic(std::string_view algorithm, AgentOptions& options,
-                      const OnPolicyDefaults& defaults, std::unique_ptr<nn::Optimizer> optimizer,
-                      double prior = 0.0);
+                      const OnPolicyDefaults& defaults, std::unique_ptr<nn::Optimizer> optimizer);
 
   // One update on the complete rollout, update_rollout() (and update_shaping()'s samples of
   // it); the base then clears it. With update_lag it runs on the update thread: it must

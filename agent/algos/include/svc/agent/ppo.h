@@ -33,8 +33,10 @@
 //   reward_scale 0.1   rewards are multiplied by it for learning only (a2c.h: a wall or STOP
 //                      costs -1 per dirt cell left)
 //   hidden1 256, hidden2 64 (coarse_hidden 64 for the memory input), with_stop 0, bumper 0,
-//   frames 1, mask_walls 1   as a2c (mask_walls: a move into a wall the window shows beside
-//                      the robot gets probability 0, when acting and in every minibatch)
+//   frames 1, mask_walls 1, compass_prior 0, compass_ties 0, isolation_shaping 0   as a2c
+//                      (mask_walls: a move into a wall the window shows beside the robot gets
+//                      probability 0; the compass prior is added to the logits; both when
+//                      acting and in every minibatch)
 #pragma once
 
 #include <vector>
