@@ -34,7 +34,7 @@ Ppo::Ppo(AgentOptions& o)
     : OnPolicyActorCritic("ppo", o, kDefaults,
                           std::make_unique<nn::Adam>(
                               nn::AdamOptions{.epsilon = o.parameters.number("adam_eps", 1e-5)})),
-      epochs_(o.parameters.integer("epochs", 4)),
+      epochs_(o.parameters.integer("epochs", 2)),
       minibatches_(o.parameters.integer("minibatches", 4)),
       clip_(o.parameters.number("clip", 0.2)),
       vf_clip_(o.parameters.number("vf_clip", 0.0)),

@@ -19,7 +19,9 @@
 // Parameters (CleanRL's PPO defaults unless noted):
 //   n_steps 128        steps per copy in a rollout (with --envs 16: 2048 samples, SB3's)
 //   gamma 0.99, gae_lambda 0.95
-//   epochs 4, minibatches 4   passes over the rollout, minibatches per pass (Adam steps)
+//   epochs 2, minibatches 4   passes over the rollout, minibatches per pass (Adam steps);
+//                      CleanRL's 4 epochs learn as much on the full task's small maps (2 M
+//                      steps, 3 seeds) in 1.45x the time (docs/results.md, ppo)
 //   clip 0.2           the surrogate's ratio range [1 - clip, 1 + clip]
 //   vf_clip 0          > 0: the clipped value loss with this range (CleanRL's clip_vloss
 //                      uses clip; 0 is SB3's default, no clipping: with reward_scale 0.1 a
