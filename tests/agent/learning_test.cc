@@ -130,8 +130,9 @@ TEST_CASE("a2c cleans clearly more than itself untrained and the random walk", "
 }
 
 // Seeds 1-5 (ppo's 2 epochs): 0.861 0.882 0.875 0.894 0.901 (mean 0.883, sd 0.016); untrained
-// 0.534. Bar 0.834: 3.1 sd below the mean, 0.03 below the worst seed. (CleanRL's 4 epochs:
-// 0.899 0.924 0.896 0.903 0.892, mean 0.903.)
+// 0.534. Bar 0.834: 3.1 sd below the mean, 0.03 below the worst seed - seed 1, the one
+// trained here, which every x86-64 machine trains bit for bit alike (the fixed ISA level).
+// (CleanRL's 4 epochs: 0.899 0.924 0.896 0.903 0.892, mean 0.903.)
 TEST_CASE("ppo cleans clearly more than itself untrained and the random walk", "[learning]") {
   check_learns("ppo", 200000, 16, 0.30, 0.37);
 }

@@ -1,7 +1,5 @@
 #include "svc/agent/a2c.h"
 
-#include <stdexcept>
-
 #include "svc/agent/returns.h"
 #include "svc/nn/mse.h"
 #include "svc/nn/policy_gradient.h"

@@ -30,6 +30,15 @@ double compass_prior(std::string_view algorithm, AgentOptions& o) {
   return prior;
 }
 
+bool compass_first_tie_only(std::string_view algorithm, AgentOptions& o) {
+  const auto ties = o.parameters.integer("compass_ties", 0);
+  if (ties < 0 || ties > 1)
+    throw std::invalid_argument(std::string(algorithm) +
+                                ": compass_ties is 0 (favour every equally good compass move) "
+                                "or 1 (the first in action order)");
+  return ties == 1;
+}
+
 }  // namespace
 
 OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOptions& o,
@@ -45,7 +54,8 @@ OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOption
       reward_scale_(o.parameters.number("reward_scale", 0.1)),
       rng_(o.seed),
       features_(sparse_features(algorithm, o)),
-      shaping_(o.parameters.integer("mask_walls", 1) != 0, compass_prior(algorithm, o)),
+      shaping_(o.parameters.integer("mask_walls", 1) != 0, compass_prior(algorithm, o),
+               compass_first_tie_only(algorithm, o)),
       algorithm_(algorithm),
       lr_(o.parameters.number("lr", d.lr)),
       isolation_shaping_(o.parameters.number("isolation_shaping", 0.0)),
@@ -68,12 +78,6 @@ OnPolicyActorCritic::OnPolicyActorCritic(std::string_view algorithm, AgentOption
         name +
         ": compass_prior needs the memory observation's compass (--set observation=memory "
         "--set memory_compass=1)");
-  const auto ties = o.parameters.integer("compass_ties", 0);
-  if (ties < 0 || ties > 1)
-    throw std::invalid_argument(name +
-                                ": compass_ties is 0 (favour every equally good compass move) "
-                                "or 1 (the first in action order)");
-  shaping_.favour_first_only(ties == 1);
   optimizer_->set_learning_rate(lr_);
   nn::Rng init(o.seed ^ d.init_salt);
   // A small policy head starts the policy near uniform, as SB3's and CleanRL's orthogonal

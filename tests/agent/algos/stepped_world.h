@@ -2,8 +2,11 @@
 // learner's whole state as its checkpoint message, to compare two learners bit for bit.
 #pragma once
 
+#include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstdint>
 #include <initializer_list>
+#include <set>
 #include <vector>
 
 #include "server_fixture.h"
@@ -34,9 +37,9 @@ struct SteppedWorld {
   // `agent` null replays `actions` without an agent.
   void step(Agent* agent, std::vector<std::uint8_t>& actions) {
     if (agent)
-      step({agent}, actions);
+      take({agent}, actions, /*first_chooses=*/true);
     else
-      step({}, actions);
+      take({}, actions, /*first_chooses=*/false);
   }
   // `learner` acts as in step(), but the world takes `actions` (another learner's, say), and
   // those are what it learns from.
@@ -45,12 +48,18 @@ struct SteppedWorld {
   }
 
  private:
+  // The learners must be distinct and not null: each acts, learns and observes once a step.
   void take(std::initializer_list<Agent*> learners, std::vector<std::uint8_t>& actions,
             bool first_chooses) {
+    REQUIRE(std::find(learners.begin(), learners.end(), nullptr) == learners.end());
+    REQUIRE(std::set<Agent*>(learners).size() == learners.size());
     const Observations obs{current, copies, env.observation_size()};
     std::vector<std::uint8_t> not_taken(actions.size());
-    for (Agent* learner : learners)
-      learner->act(obs, first_chooses && learner == *learners.begin() ? actions : not_taken);
+    bool first = true;
+    for (Agent* learner : learners) {
+      learner->act(obs, first && first_chooses ? actions : not_taken);
+      first = false;
+    }
     env.send_step(actions);
     for (Agent* learner : learners) learner->learn();
     const svc::Batch& b = env.receive_step();

@@ -31,7 +31,7 @@ TEST_CASE("svc-agent names the map file the server refused") {
       svc::agent::test::AgentProcess agent(args);
       const auto code = agent.wait(60s);
       INFO(agent.output());
-      CHECK(code == 1);
+      CHECK(code == 1);  // as any refusal; the message is what names the file
       CHECK_THAT(agent.output(), Catch::Contains("unknown character 'x' at line 2, column 4") &&
                                      Catch::Contains("[config.map_data]") &&
                                      Catch::Contains("map_file '" + map + "'"));

@@ -16,16 +16,16 @@ namespace svc::agent {
 
 class ActionShaping {
  public:
-  // `prior` > 0 favours compass_actions() by that much (the memory observation's compass).
-  ActionShaping(bool mask_walls, double prior) : mask_walls_(mask_walls), prior_(prior) {}
+  // `prior` > 0 favours compass_actions() by that much (the memory observation's compass);
+  // `first_only`: only the first of several equally good compass actions in action order
+  // (what the compass agent's tie_break=1 plays) instead of all of them.
+  ActionShaping(bool mask_walls, double prior, bool first_only = false)
+      : mask_walls_(mask_walls), prior_(prior), first_only_(first_only) {}
 
   // act(): the blocked moves of every copy (kept even without the mask, for walled()) and,
   // with a prior, the favoured actions; shapes column i of `logits` for copy i.
   void act(const Observations& observations, const FeatureSpec& features, nn::Matrix& logits);
   double prior() const { return prior_; }
-  // The prior favours only the first of several equally good compass actions in action order
-  // (what the compass agent's tie_break=1 plays) instead of all of them.
-  void favour_first_only(bool first) { first_only_ = first; }
   // Copy i's four neighbours are all walls (walled_in()), as act() saw them.
   bool walled(int copy) const { return acting_blocked_[static_cast<std::size_t>(copy)] == 0xF; }
 
@@ -43,7 +43,7 @@ class ActionShaping {
   void apply(nn::Matrix& logits, Eigen::Index column, std::size_t sample) const;
 
  private:
-  // compass_actions(), or its first action with favour_first_only().
+  // compass_actions(), or its first action with first_only.
   std::uint8_t favoured(std::span<const std::uint8_t> observation,
                         const FeatureSpec& features) const;
 

@@ -11,10 +11,11 @@
 // planned steps, as RL Zoo's "lin_" schedules and CleanRL's anneal_lr), clip_separately (0;
 // 1: the actor's gradient norm and the critic's clipped each on its own, so a spike of the
 // value loss - a wall or STOP that costs tens of reward units - does not shrink the policy's
-// step), mask_walls (1),
-// isolation_shaping (0; > 0: the weight of the lone-dirt potential, isolation_shaping.h),
-// hidden1, hidden2, coarse_hidden (the networks, spec_sizes.h), with_stop, frames, bumper,
-// onehot, dirt_presence (the inputs, features.h), update_lag (a2c only; below).
+// step), mask_walls (1), compass_prior (0; > 0: the residual policy over the compass) and
+// compass_ties (0; action_shaping.h), isolation_shaping (0; > 0: the weight of the lone-dirt
+// potential, isolation_shaping.h), hidden1, hidden2, coarse_hidden (the networks, spec_sizes.h),
+// with_stop, frames, bumper, onehot, dirt_presence (the inputs, features.h), update_lag (a2c only;
+// below).
 //
 // update_lag=1: the update of a complete rollout runs on a second thread while the learner
 // acts on the next rollout with a copy of the actor's weights from before it (the acting
@@ -69,7 +70,7 @@ class OnPolicyActorCritic : public Learner {
 
  protected:
   // `optimizer` steps the actor's parameters, then the critic's (parameters()). The compass
-  // prior (compass_prior > 0, compass_ties: action_mask.h) is read here, for a2c and ppo.
+  // prior (compass_prior > 0, compass_ties: action_shaping.h) is read here, for a2c and ppo.
   OnPolicyActorCritic(std::string_view algorithm, AgentOptions& options,
                       const OnPolicyDefaults& defaults, std::unique_ptr<nn::Optimizer> optimizer);
 

@@ -29,9 +29,10 @@ class Adam : public Optimizer {
 
  private:
   struct StepSizes {
-    Scalar learning_rate, epsilon;
+    Scalar corrected_lr, corrected_epsilon;
   };
-  // This step's (steps_) bias-corrected step size and epsilon.
+  // Step steps_'s bias-corrected step size and epsilon (steps_ >= 1: after step() or
+  // begin_step() counted it).
   StepSizes step_sizes() const;
 
   AdamOptions options_;
