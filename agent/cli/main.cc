@@ -15,8 +15,9 @@
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
-#include <string_view>
+#include <string>
 #include <thread>
+#include <utility>
 
 #include "run.h"
 #include "svc/agent/resilient_vector_env.h"
@@ -54,6 +55,13 @@ struct EnvFlags {
   std::vector<std::string> sets, params;
 };
 
+// A --set flag's field name and value.
+std::pair<std::string, std::string> set_flag(const std::string& s) {
+  const auto eq = s.find('=');
+  if (eq == std::string::npos) throw CLI::ValidationError("--set", "expected name=value: " + s);
+  return {s.substr(0, eq), s.substr(eq + 1)};
+}
+
 // The environment flags' fields, set on `config` (the defaults, or a resumed run's).
 void apply_env_flags(svc::v1::EnvConfig& config, const EnvFlags& f) {
   const std::pair<const char*, const std::string*> named[] = {{"height", &f.height},
@@ -64,18 +72,21 @@ void apply_env_flags(svc::v1::EnvConfig& config, const EnvFlags& f) {
   for (const auto& [name, value] : named)
     if (!value->empty()) svc::set_config_field(config, name, *value);
   for (const auto& s : f.sets) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos) throw CLI::ValidationError("--set", "expected name=value: " + s);
-    svc::set_config_field(config, s.substr(0, eq), s.substr(eq + 1));
+    const auto [name, value] = set_flag(s);
+    svc::set_config_field(config, name, value);
   }
 }
 
-// The map file a subcommand's flags read (the last --set map_file=...), or "".
-std::string map_file_of(const EnvFlags& f) {
+// What to add to an error the server gave about config.map_data when the flags read the map
+// from a file (the last --set map_file=...): the server saw only the bytes, the user named a
+// file. Empty otherwise. Called once the flags have been applied, so every --set parses.
+std::string refused_map_file(const std::exception& error, const EnvFlags& f) {
+  const auto* refused = dynamic_cast<const svc::ServerError*>(&error);
+  if (!refused || refused->field() != "config.map_data") return "";
   std::string file;
   for (const auto& s : f.sets)
-    if (s.rfind("map_file=", 0) == 0) file = s.substr(std::string_view("map_file=").size());
-  return file;
+    if (const auto [name, value] = set_flag(s); name == "map_file") file = value;
+  return file.empty() ? "" : " (the map read from map_file '" + file + "')";
 }
 
 // --resume continues the checkpoint's run: what the command line does not say comes from it,
@@ -215,19 +226,12 @@ int main(int argc, char** argv) {
   } catch (const svc::nn::CheckpointError& err) {
     std::cerr << "svc-agent: checkpoint error: " << err.what() << "\n";
     return 2;
-  } catch (const svc::ServerError& err) {
-    // The server judges the map's bytes (config.map_data): the user gave a file's name.
-    const std::string file = map_file_of(t->parsed() ? train_flags : eval_flags);
-    std::cerr << "svc-agent: " << err.what();
-    if (err.field() == "config.map_data" && !file.empty())
-      std::cerr << " (the map read from map_file '" << file << "')";
-    std::cerr << "\n";
-    return g_interrupted ? 130 : 1;
   } catch (const svc::agent::ServerLostError& err) {
     std::cerr << "svc-agent: " << err.what() << "\n";
     return g_interrupted ? 130 : 3;
   } catch (const std::exception& err) {
-    std::cerr << "svc-agent: " << err.what() << "\n";
+    std::cerr << "svc-agent: " << err.what()
+              << refused_map_file(err, t->parsed() ? train_flags : eval_flags) << "\n";
     return g_interrupted ? 130 : 1;
   }
   return g_interrupted ? 130 : 0;
