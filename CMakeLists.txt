@@ -50,6 +50,7 @@ endif()
 
 add_subdirectory(proto)
 add_subdirectory(curve)
+add_subdirectory(process)
 if(SVC_BUILD_SERVER)
   add_subdirectory(server)
 endif()

@@ -6,5 +6,5 @@ target_include_directories(svc_agent_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(svc_agent_cli PUBLIC svc_agents PRIVATE svc_record svc_warnings)
 
 add_executable(svc-agent main.cc)
-target_link_libraries(svc-agent PRIVATE svc_agent_cli CLI11::CLI11 svc_warnings)
+target_link_libraries(svc-agent PRIVATE svc_agent_cli svc_process_id CLI11::CLI11 svc_warnings)
 install(TARGETS svc-agent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

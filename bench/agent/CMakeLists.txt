@@ -4,7 +4,9 @@
 find_package(CLI11 REQUIRED)
 if(TARGET svc_agent_cli AND TARGET svc-server AND TARGET svc_server_process)
   add_executable(agent_bench agent_bench.cc)
-  target_link_libraries(agent_bench PRIVATE svc_agent_cli svc_server_process CLI11::CLI11 svc_warnings)
+  # svc_process_id: the learners measured as svc-agent runs them.
+  target_link_libraries(agent_bench PRIVATE svc_agent_cli svc_server_process svc_process_id CLI11::CLI11
+                                            svc_warnings)
   target_compile_definitions(agent_bench PRIVATE SVC_SERVER_BINARY="$<TARGET_FILE:svc-server>")
   add_dependencies(agent_bench svc-server)
 

@@ -17,9 +17,3 @@ add_dependencies(daemon_process_tests svc-server)
 # cannot run it says so and counts as skipped.
 svc_catch_tests(daemon_process_tests TEST_PREFIX "daemon_process: "
                 PROPERTIES TIMEOUT 120 SKIP_REGULAR_EXPRESSION "promtool is not installed")
-
-# The server's getpid() (process_id.cc) compiled into a test of its own: it replaces libc's for
-# the whole executable, as it does in svc-server.
-add_executable(daemon_process_id_tests process_id_test.cc ${PROJECT_SOURCE_DIR}/server/daemon/src/process_id.cc)
-target_link_libraries(daemon_process_id_tests PRIVATE Catch2::Catch2WithMain Threads::Threads svc_warnings)
-svc_catch_tests(daemon_process_id_tests TEST_PREFIX "daemon_process_id: ")

@@ -1,5 +1,5 @@
-// svc-server's own getpid() (server/daemon/src/process_id.cc): linked into this test as into
-// the server, so the getpid() called here, and by libzmq, is that one.
+// svc's own getpid() (process/src/process_id.cc): linked into this test as into svc-server and
+// svc-agent, so the getpid() called here is that one.
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
