@@ -14,12 +14,13 @@ constexpr int kNumMoves = SVC_V1_MOVES;
 constexpr int kMoveDRow[] = {SVC_V1_ACTION_ROWS};
 constexpr int kMoveDCol[] = {SVC_V1_ACTION_COLS};
 
-// The grey levels (BT.601 luma of the paper's colours) and cell numbers of docs/world.md,
-// Grid and cells.
-constexpr std::uint8_t kGrayWall = 0, kGrayHeavyDirt = 29, kGrayDirt = 150, kGrayClean = 255,
-                       kGrayVisited = 226, kGrayRobot = 76;
-constexpr std::uint8_t kCellWall = 0, kCellHeavyDirt = 1, kCellDirt = 2, kCellClean = 3,
-                       kCellVisited = 4, kCellRobot = 5;
+// Each cell kind's grey level (BT.601 luma of the paper's colour) and number, taken from
+// svc.proto's Cell (docs/world.md, Grid and cells) so that a value changed there reaches the
+// planner: kWallGray, kWallNumber and so on.
+#define SVC_PLANNER_CELL(constant, name, number, r, g, b, gray) \
+  constexpr std::uint8_t constant##Gray = gray, constant##Number = number;
+SVC_V1_CELLS(SVC_PLANNER_CELL)
+#undef SVC_PLANNER_CELL
 
 // The search sees this many cells at most before the map is ever this big: a map side is at
 // most 1024 cells, so the planner's map never needs more than about 2 * 1024 + 2r a side.
@@ -101,16 +102,16 @@ void GreedyPlanner::ensure_window_inside() {
 Belief GreedyPlanner::decode(std::uint8_t byte, int row, int col) const {
   if (options_.encoding == ObservationEncoding::kGray) {
     switch (byte) {
-      case kGrayWall:
+      case kWallGray:
         return Belief::kWall;
-      case kGrayHeavyDirt:
+      case kHeavyDirtGray:
         return Belief::kHeavyDirt;
-      case kGrayDirt:
+      case kDirtGray:
         return Belief::kDirt;
-      case kGrayClean:
-      case kGrayVisited:
+      case kCleanGray:
+      case kVisitedGray:
         return Belief::kFree;
-      case kGrayRobot:
+      case kRobotGray:
         break;  // only at the centre, handled by the caller
       default:
         throw std::invalid_argument("greedy planner: grey level " + std::to_string(byte) +
@@ -119,16 +120,16 @@ Belief GreedyPlanner::decode(std::uint8_t byte, int row, int col) const {
     }
   } else {
     switch (byte) {
-      case kCellWall:
+      case kWallNumber:
         return Belief::kWall;
-      case kCellHeavyDirt:
+      case kHeavyDirtNumber:
         return Belief::kHeavyDirt;
-      case kCellDirt:
+      case kDirtNumber:
         return Belief::kDirt;
-      case kCellClean:
-      case kCellVisited:
+      case kCleanNumber:
+      case kVisitedNumber:
         return Belief::kFree;
-      case kCellRobot:
+      case kRobotNumber:
         break;
       default:
         throw std::invalid_argument("greedy planner: cell value " + std::to_string(byte) +
