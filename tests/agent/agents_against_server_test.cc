@@ -31,7 +31,8 @@ void observation_for(const std::string& algo, RunOptions& o) {
   o.config.set_memory_compass(1);
 }
 
-// SPEC's full task on 16 x 16 maps (walls end an episode, 20000 steps), with the compass.
+// The paper's full task (docs/world.md) on 16 x 16 maps (walls end an episode, 20000 steps), with
+// the compass.
 RunOptions small_full_task(const test::LocalServer& server, const std::string& algo) {
   RunOptions o = server.options(algo);
   observation_for("compass", o);

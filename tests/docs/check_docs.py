@@ -29,8 +29,8 @@ OUTSIDE = re.compile(r"\.\./shared/|/work/shared|SPEC\.md|\bSPEC\b|SVC-A2C\.txt"
 # the tests put on PYTHONPATH when present, and the image builder scripts/container-check.sh
 # runs (SVC_OCI_TOOL overrides it).
 ALLOWED_OUTSIDE = ("../shared/vendor", "../shared/tools/")
-# Folders the repository-wide scan skips: tests may cite ../shared (the brief lets them use
-# its vendor folder), and a build tree (any folder holding CMakeCache.txt) is not source.
+# Folders the repository-wide scan skips: tests may name ../shared/vendor (ALLOWED_OUTSIDE),
+# and a build tree (any folder holding CMakeCache.txt) is not source.
 SKIPPED_TOP = {"tests", ".git"}
 
 

@@ -36,7 +36,7 @@ def table(md, first_header):
 
 def check_outputs(test, out, agents, episodes, films=(), extra_columns=(), seeds=1):
     """`test` is a unittest.TestCase; `films` the agents whose GIF must exist;
-    `extra_columns` the summary's columns beyond SPEC's (the full task's `stopped`); `seeds`
+    `extra_columns` the summary's columns beyond the world's metrics (the full task's `stopped`); `seeds`
     the training runs of every learner."""
     metrics = eval_metrics(out)
     for spec_metric in ("cleaned", "dirt_left", "initial_dirt", "steps", "dirt_cleaned",

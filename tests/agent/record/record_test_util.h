@@ -11,7 +11,8 @@
 namespace svc::record::test {
 
 using Rgb = std::array<std::uint8_t, 3>;
-// SPEC.md's render colours and the palette's grey, in the palette's order (its indices 0-6).
+// The render colours (docs/world.md, Render) and the palette's grey, in the palette's order (its
+// indices 0-6).
 inline constexpr Rgb kBlack{0, 0, 0}, kBlue{0, 0, 255}, kGreen{0, 255, 0}, kWhite{255, 255, 255},
     kYellow{255, 255, 0}, kRed{255, 0, 0}, kGrey{128, 128, 128};
 inline constexpr std::array<Rgb, 7> kAllColours{kBlack,  kBlue, kGreen, kWhite,

@@ -24,7 +24,7 @@ import zmq
 from svc_client import Connection, SvcTimeout
 from svc_client._proto import pb
 
-#: SPEC.md's metric names, written out here (not imported) so a rename is caught.
+#: The world's metric names (docs/world.md, Infos and metrics), written out here (not imported) so a rename is caught.
 SPEC_INFO_KEYS = frozenset({
     "cleaned", "dirt_left", "initial_dirt", "steps", "dirt_cleaned", "efficiency",
     "wasted_moves", "heavy_entries", "collisions", "coverage", "return",

@@ -19,7 +19,7 @@ from svc_testing import SPEC_INFO_KEYS, ModuleServer
 SERVER = ModuleServer()
 setUpModule, tearDownModule = SERVER.start, SERVER.stop
 SMALL = dict(height=12, width=12)
-ROBOT_GRAY = 76  # SPEC.md: red (255, 0, 0) in BT.601 grey
+ROBOT_GRAY = 76  # docs/world.md: red (255, 0, 0) in BT.601 grey
 ROBOT_CELL = 5   # svc.proto: CELL_ROBOT
 
 
@@ -54,7 +54,7 @@ class SpacesAndShapesTest(unittest.TestCase):
             self.assertEqual((obs.shape, obs.dtype), ((4, 11, 11), np.uint8))
             self.assertTrue(env.observation_space.contains(obs))
             self.assertEqual(obs[-1, 5, 5], ROBOT_GRAY, "the robot is drawn at the centre")
-            # At reset every frame is the first view (SPEC.md).
+            # At reset every frame is the first view (docs/world.md, The sensor window).
             for frame in obs[:-1]:
                 np.testing.assert_array_equal(frame, obs[-1])
             for _ in range(3):

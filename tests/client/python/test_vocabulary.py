@@ -1,4 +1,4 @@
-"""The metrics and cell kinds the client reads from svc.proto's descriptors are SPEC.md's."""
+"""The metrics and cell kinds the client reads from svc.proto's descriptors are the world's (docs/world.md)."""
 
 from __future__ import annotations
 

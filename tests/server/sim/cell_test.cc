@@ -1,5 +1,5 @@
-// The cell kinds as svc.proto defines them: SPEC.md's colours, grey levels that are their
-// BT.601 luma (as the paper turns its camera view to grey), numbers in order.
+// The cell kinds as svc.proto defines them: the colours of docs/world.md (Grid and cells), grey
+// levels that are their BT.601 luma (as the paper turns its camera view to grey), numbers in order.
 #include "svc/sim/cell.h"
 
 #include <catch2/catch.hpp>
@@ -18,7 +18,7 @@ TEST_CASE("every cell kind's grey level is the BT.601 luma of its colour", "[cel
   }
 }
 
-TEST_CASE("the cell kinds are SPEC.md's, numbered as the protocol numbers them", "[cell]") {
+TEST_CASE("the cell kinds are the world's, numbered as the protocol numbers them", "[cell]") {
   REQUIRE(kNumCellKinds == 6);
   CHECK(cell_rgb(Cell::kWall) == Rgb{0, 0, 0});
   CHECK(cell_rgb(Cell::kHeavyDirt) == Rgb{0, 0, 255});

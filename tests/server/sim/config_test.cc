@@ -23,7 +23,7 @@ std::string rejected_field(const Config& config) {
 
 }  // namespace
 
-TEST_CASE("the default configuration is SPEC.md's and valid", "[config]") {
+TEST_CASE("the default configuration is the world's and valid", "[config]") {
   Config c;
   CHECK(rejected_field(c).empty());
   CHECK(c.height == 100);

@@ -116,7 +116,7 @@ TEST_CASE("the cells mode gives cell kinds, the robot at the centre", "[sensor]"
   CHECK(int(env.observation()[25 + 2 * 5 + 1]) == int(Cell::kVisited));  // where it came from
 }
 
-TEST_CASE("the rgb mode gives one frame of SPEC.md colours", "[sensor]") {
+TEST_CASE("the rgb mode gives one frame of the world's colours", "[sensor]") {
   Config config = text_map_config(kMap);
   config.observation = ObservationMode::kRgb;
   Env env(config);

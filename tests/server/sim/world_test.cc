@@ -1,4 +1,4 @@
-// Every row of SPEC.md's reward table, bump mode and truncation, on a map drawn by hand.
+// Every row of the reward table (docs/world.md, Rewards and episode end), bump mode and truncation, on a map drawn by hand.
 #include <catch2/catch.hpp>
 
 #include "sim_test_util.h"
@@ -35,7 +35,7 @@ TEST_CASE("the start cell is visited and its dirt is not counted", "[world][rewa
   CHECK(env.stats().free_cells == 7 * 6);
 }
 
-TEST_CASE("entering each kind of cell gives SPEC.md's reward", "[world][reward]") {
+TEST_CASE("entering each kind of cell gives the world's reward", "[world][reward]") {
   Env env(text_map_config(kCorridor));
   env.reset();
   REQUIRE(env.stats().initial_dirt == 3);
