@@ -1,6 +1,6 @@
 // Simulator throughput on the paper's 100x100 map: single-env steps/s with the default
 // observation computed every step, reset time, and vector-env steps/s; then the same single-env
-// figures with the memory observation (issue 10), for a random walk and for straight runs,
+// figures with the memory observation, for a random walk and for straight runs,
 // which see new cells more often. Random moves in `collision: bump` mode, so a random walk is
 // not ended by its first wall. Single-env figures copy the observation out after every step,
 // as a server does into its reply: a simulator that put work off until the observation is read

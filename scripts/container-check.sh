@@ -12,7 +12,7 @@
 #      same svc-agent dies of an illegal instruction under `-cpu Nehalem` (no AVX): the
 #      build really targets AVX2, by decision, and the check can fail.
 # Not part of .ci/run: the first build makes the base images with debootstrap and compiles
-# everything inside the image (about 25 minutes on 2 cores); later builds reuse the layers.
+# everything inside the image (about 40 minutes on 2 cores: docs/operations.md, Docker); later builds reuse the layers.
 # Usage: bash scripts/container-check.sh [--no-build]   (--no-build: check the images built last)
 set -euo pipefail
 cd "$(dirname "$0")/.."

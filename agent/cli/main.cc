@@ -55,7 +55,7 @@ struct EnvFlags {
   std::vector<std::string> sets, params;
 };
 
-// A --set flag's field name and value.
+// One parser of --set NAME=VALUE, for applying the flags and for naming a refused map file.
 std::pair<std::string, std::string> set_flag(const std::string& s) {
   const auto eq = s.find('=');
   if (eq == std::string::npos) throw CLI::ValidationError("--set", "expected name=value: " + s);

@@ -2,7 +2,7 @@
 
 A server that listens on a network names the clients it lets in by their public keys; a
 client must know the server's public key. The key files are the ones ``svc-server`` and
-the C++ client use (client/include/svc/client/curve_keys.h): a key pair file ``NAME.key``
+the C++ client use (curve/include/svc/curve/keys.h): a key pair file ``NAME.key``
 holds the lines ``public <z85>`` and ``secret <z85>``, a public key file ``NAME.pub`` one
 Z85 key. Keys are 40 characters of Z85 (32 bytes).
 """

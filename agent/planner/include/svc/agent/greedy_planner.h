@@ -1,4 +1,4 @@
-// The greedy planner: the classical baseline a roboticist would try first (issue 5).
+// The greedy planner: the classical baseline a roboticist would try first.
 //
 // It sees only what every agent sees, the sensor window of the observation, and keeps its own
 // map of what it has seen, in cells relative to where it started (dead reckoning: it knows its

@@ -1,5 +1,5 @@
 // Episode recording (docs/world.md, Render: "An episode can be filmed for people to watch";
-// issue 5, `svc-agent eval ... --record FILE`).
+// `svc-agent eval ... --record FILE`).
 //
 // The caller feeds the renders of an episode, raw RGB as svc-server's RENDER_FORMAT_RGB sends
 // them, and the recorder writes them as it goes (memory stays one frame, whatever the length).
