@@ -95,7 +95,7 @@ TEST_CASE("A learner loaded from its checkpoint goes on bit for bit as the one t
       REQUIRE_FALSE(same(state_of(*loaded), state_of(*original)));
       loaded->load(svc::nn::CheckpointReader(path));
       REQUIRE(same(state_of(*loaded), state_of(*original)));
-      for (auto& a : taken) second.step(nullptr, a);  // the same world, step for step
+      for (auto& a : taken) second.step({}, a);  // the same world, step for step
 
       std::vector<std::uint8_t> loaded_actions(kCopies);
       for (int t = 0; t < kMore; ++t) {

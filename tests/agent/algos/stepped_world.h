@@ -34,12 +34,8 @@ struct SteppedWorld {
   void step(std::initializer_list<Agent*> learners, std::vector<std::uint8_t>& actions) {
     take(learners, actions, /*first_chooses=*/learners.size() > 0);
   }
-  // `agent` null replays `actions` without an agent.
   void step(Agent* agent, std::vector<std::uint8_t>& actions) {
-    if (agent)
-      take({agent}, actions, /*first_chooses=*/true);
-    else
-      take({}, actions, /*first_chooses=*/false);
+    take({agent}, actions, /*first_chooses=*/true);
   }
   // `learner` acts as in step(), but the world takes `actions` (another learner's, say), and
   // those are what it learns from.
