@@ -3,6 +3,7 @@
 add_library(svc_agents STATIC
   src/parameters.cc
   src/features.cc
+  src/observation_queries.cc
   src/categorical.cc
   src/registry.cc
   src/builtin_agents.cc

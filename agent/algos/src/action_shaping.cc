@@ -1,6 +1,7 @@
 #include "svc/agent/action_shaping.h"
 
 #include "svc/agent/action_mask.h"
+#include "svc/agent/observation_queries.h"
 
 namespace svc::agent {
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "svc/agent/observation_queries.h"
+
 namespace svc::agent {
 
 std::span<const int> BumperInput::sense(const Observations& observations,

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "spec_sizes.h"
+#include "svc/agent/observation_queries.h"
 
 namespace svc::agent {
 namespace {

@@ -5,6 +5,7 @@
 
 #include "spec_sizes.h"
 #include "svc/agent/features.h"
+#include "svc/agent/observation_queries.h"
 
 namespace svc::agent {
 

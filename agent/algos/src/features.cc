@@ -1,9 +1,10 @@
 #include "svc/agent/features.h"
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
+
+#include "svc/agent/observation_queries.h"
 
 namespace svc::agent {
 namespace {
@@ -22,7 +23,6 @@ constexpr std::array<std::int8_t, 256> make_channels() {
   return c;
 }
 constexpr auto kChannel = make_channels();
-constexpr int kWallChannel = v1::CELL_WALL;
 
 // The memory observation's planes (svc.proto, OBSERVATION_MODE_MEMORY; svc/v1/vocabulary.h):
 // a level's, one per MemoryKind; after the levels the summaries, reachable known dirt then
@@ -45,10 +45,6 @@ int compass_plane(const FeatureSpec& s) {
 // target's distance.
 constexpr int kSummaries = 4;
 constexpr int kCompassInputs = kCompassTargets * (kMoves + 1);
-
-// Each move's row and column offset (svc.proto's Action), indexed by action.
-constexpr int kMoveRow[] = {SVC_V1_ACTION_ROWS};
-constexpr int kMoveCol[] = {SVC_V1_ACTION_COLS};
 
 int memory_fine_inputs(const FeatureSpec& s) {
   return kLevelPlanes * s.frame_cells + (s.bumper ? kMoves : 0) + kSummaries +
@@ -118,13 +114,6 @@ void append_memory(std::span<const std::uint8_t> obs, const FeatureSpec& s, nn::
 
 }  // namespace
 
-MemorySummaries memory_summaries(std::span<const std::uint8_t> observation,
-                                 const FeatureSpec& spec) {
-  const std::size_t plane = static_cast<std::size_t>(spec.frame_cells);
-  const std::size_t first = static_cast<std::size_t>(summary_plane(spec)) * plane;
-  return {observation[first], observation[first + plane]};
-}
-
 int FeatureSpec::inputs() const {
   switch (encoding) {
     case Encoding::kGray:
@@ -143,38 +132,23 @@ int FeatureSpec::split() const {
   return encoding == Encoding::kMemory ? memory_fine_inputs(*this) : inputs();
 }
 
-int bumped_move(std::span<const std::uint8_t> observation, std::span<const std::uint8_t> previous,
-                const FeatureSpec& spec, int last_action) {
-  if (last_action < 0 || last_action >= kMoves) return -1;
-  if (spec.encoding == Encoding::kMemory) {
-    const auto window = static_cast<std::size_t>(kLevelPlanes * spec.frame_cells);
-    if (previous.size() < window || observation.size() < window) return -1;
-    return std::equal(observation.begin(), observation.begin() + window, previous.begin())
-               ? last_action
-               : -1;
-  }
-  if (spec.frames < 2) return -1;
-  const auto* newest = observation.data() + (spec.frames - 1) * spec.frame_cells;
-  const auto* before = newest - spec.frame_cells;
-  return std::equal(newest, newest + spec.frame_cells, before) ? last_action : -1;
-}
-
-void to_features(std::span<const std::uint8_t> observation, nn::Matrix& out, Eigen::Index column) {
+void to_gray_features(std::span<const std::uint8_t> observation, nn::Matrix& out,
+                      Eigen::Index column) {
   constexpr nn::Scalar kScale = nn::Scalar(1) / nn::Scalar(255);
   nn::Scalar* dst = out.col(column).data();
   for (std::size_t i = 0; i < observation.size(); ++i)
     dst[i] = static_cast<nn::Scalar>(observation[i]) * kScale;
 }
 
-nn::Matrix to_features(const Observations& observations) {
+nn::Matrix to_gray_features(const Observations& observations) {
   nn::Matrix out(static_cast<Eigen::Index>(observations.size), observations.count);
-  for (int i = 0; i < observations.count; ++i) to_features(observations[i], out, i);
+  for (int i = 0; i < observations.count; ++i) to_gray_features(observations[i], out, i);
   return out;
 }
 
 void to_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
                  nn::Matrix& out, Eigen::Index column) {
-  if (spec.encoding == Encoding::kGray) return to_features(observation, out, column);
+  if (spec.encoding == Encoding::kGray) return to_gray_features(observation, out, column);
   nn::SparseBatch one(spec.inputs());
   append_sparse_features(observation, spec, one);
   auto col = out.col(column);
@@ -216,38 +190,6 @@ void to_sparse_features(const Observations& observations, const FeatureSpec& spe
   for (int i = 0; i < observations.count; ++i)
     append_sparse_features(observations[i], spec, out,
                            bumped.empty() ? -1 : bumped[static_cast<std::size_t>(i)]);
-}
-
-std::uint8_t blocked_moves(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
-  const int c = spec.side / 2;
-  const std::uint8_t* plane = spec.encoding == Encoding::kMemory
-                                  ? observation.data() + v1::MEMORY_KIND_WALL * spec.frame_cells
-                                  : observation.data() + (spec.frames - 1) * spec.frame_cells;
-  std::uint8_t blocked = 0;
-  for (int a = 0; a < kMoves; ++a) {
-    const std::uint8_t v = plane[(c + kMoveRow[a]) * spec.side + c + kMoveCol[a]];
-    const bool wall = spec.encoding == Encoding::kMemory ? v != 0 : kChannel[v] == kWallChannel;
-    blocked |= static_cast<std::uint8_t>(wall) << a;
-  }
-  return blocked;
-}
-
-bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
-  return blocked_moves(observation, spec) == 0xF;
-}
-
-std::uint8_t compass_actions(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
-  if (spec.encoding != Encoding::kMemory || !spec.compass) return 0;
-  const std::uint8_t* c =
-      observation.data() + static_cast<std::size_t>(compass_plane(spec)) * spec.frame_cells;
-  for (int target = 0; target < kCompassTargets; ++target) {  // dirt, then frontier
-    std::uint8_t moves = 0;
-    for (int a = 0; a < kMoves; ++a)
-      if (c[static_cast<std::size_t>(kCompassTargetPlanes * target + a) * spec.frame_cells])
-        moves |= static_cast<std::uint8_t>(1u << a);
-    if (moves) return moves;
-  }
-  return static_cast<std::uint8_t>(1u << kStopAction);
 }
 
 }  // namespace svc::agent

@@ -9,6 +9,7 @@
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/isolation_shaping.h"
+#include "svc/agent/observation_queries.h"
 #include "svc/nn/gradient.h"
 #include "svc/nn/softmax.h"
 

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "svc/agent/observation_queries.h"
+
 namespace svc::agent {
 
 void OnPolicyRollout::add(const nn::SparseBatch& inputs, const Transition& t,

@@ -5,6 +5,7 @@
 
 #include "spec_sizes.h"
 #include "svc/agent/categorical.h"
+#include "svc/agent/observation_queries.h"
 #include "svc/agent/returns.h"
 #include "svc/checkpoint/v1/checkpoint.pb.h"
 #include "svc/nn/checkpoint.h"

@@ -1,4 +1,4 @@
-// The bumper input of each copy (features.h, bumped_move) as a learner that acts on it
+// The bumper input of each copy (observation_queries.h, bumped_move) as a learner that acts on it
 // tracks it from step to step: the move it chose last, forgotten when the copy's episode
 // ends, and in memory mode the observation it acted on last.
 #pragma once

@@ -39,7 +39,7 @@ struct FeatureSpec {
   int levels = 0;         // memory: the observation's levels
   bool compass = false;   // memory: the ten compass planes follow the summaries
   // Four more inputs, the robot's bumper - "the move I tried last hit a wall" - one for each
-  // move (bumped_move below); one-hot and memory encodings.
+  // move (bumped_move, observation_queries.h); one-hot and memory encodings.
   bool bumper = false;
   // Memory: the coarse levels' known dirt once more, as present (1) or not (parameter
   // dirt_presence).
@@ -48,15 +48,6 @@ struct FeatureSpec {
   // Memory: the inputs of the fine part, [0, split()); the rest are the coarse part.
   int split() const;
 };
-
-// The move whose bump the observation shows - `last_action` (0..3) when the robot stayed
-// where it was: the newest two frames are the same window (one-hot: `previous` is not needed)
-// or, in memory mode, the window's planes equal those of `previous`, the observation before
-// - or -1. (A real robot feels this in its bumper. Without it, a policy that sees no dirt
-// and a wall ahead sees the same state after each bump, and may bump for the rest of the
-// episode.)
-int bumped_move(std::span<const std::uint8_t> observation, std::span<const std::uint8_t> previous,
-                const FeatureSpec& spec, int last_action);
 
 nn::Matrix to_features(const Observations& observations, const FeatureSpec& spec);
 void to_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
@@ -71,31 +62,9 @@ void to_sparse_features(const Observations& observations, const FeatureSpec& spe
 void append_sparse_features(std::span<const std::uint8_t> observation, const FeatureSpec& spec,
                             nn::SparseBatch& out, int bumped = -1);
 
-// The memory observation's two summaries (docs/world.md, The memory observation): reachable
-// known dirt and frontier, each counted to 255. Needs the memory encoding.
-struct MemorySummaries {
-  int known_dirt = 0;
-  int frontier = 0;
-};
-MemorySummaries memory_summaries(std::span<const std::uint8_t> observation,
-                                 const FeatureSpec& spec);
-
-// True when the observation shows a wall on all four sides of the robot: no move can do
-// anything but hit one. The learners then STOP - the one action left that does not - since
-// with only the four moves a walled-in start (about one map in a hundred at 100 x 100) would
-// otherwise bump for the whole episode.
-bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spec);
-// The moves into a wall the observation shows beside the robot: bit a for action a (0..3).
-// The sensor always shows the four neighbours, so a learner that masks these never collides.
-std::uint8_t blocked_moves(std::span<const std::uint8_t> observation, const FeatureSpec& spec);
-constexpr std::uint8_t kStopAction = 4;
-// What following the compass would do (spec.compass): bit a for each move that starts a
-// shortest known path to the nearest known dirt, else to the nearest frontier, else the STOP
-// bit (nothing left to find or clean). 0 without the compass.
-std::uint8_t compass_actions(std::span<const std::uint8_t> observation, const FeatureSpec& spec);
-
 // The grey encoding of all bytes (SVC-A2C's input).
-nn::Matrix to_features(const Observations& observations);
-void to_features(std::span<const std::uint8_t> observation, nn::Matrix& out, Eigen::Index column);
+nn::Matrix to_gray_features(const Observations& observations);
+void to_gray_features(std::span<const std::uint8_t> observation, nn::Matrix& out,
+                      Eigen::Index column);
 
 }  // namespace svc::agent

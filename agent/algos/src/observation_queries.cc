@@ -1,0 +1,107 @@
+#include "svc/agent/observation_queries.h"
+
+#include <algorithm>
+#include <cstddef>
+
+#include "svc/v1/vocabulary.h"
+
+namespace svc::agent {
+namespace {
+
+// The memory observation's planes (svc.proto, OBSERVATION_MODE_MEMORY; svc/v1/vocabulary.h):
+// a level's, one per MemoryKind; after the levels the summaries, reachable known dirt then
+// frontier; then the compass's, for each target a plane per move and one for its distance.
+// (features.cc reads the same layout for the memory encoding.)
+constexpr int kLevelPlanes = SVC_V1_MEMORY_LEVEL_PLANES;
+constexpr int kMoves = SVC_V1_MOVES;
+constexpr int kCompassTargets = SVC_V1_MEMORY_COMPASS_TARGETS;
+constexpr int kCompassTargetPlanes = SVC_V1_MEMORY_COMPASS_TARGET_PLANES;
+static_assert(SVC_V1_MEMORY_SUMMARY_PLANES == 2, "memory_summaries reads two summaries");
+int summary_plane(const FeatureSpec& s) {
+  return kLevelPlanes * s.levels;
+}
+int compass_plane(const FeatureSpec& s) {
+  return summary_plane(s) + SVC_V1_MEMORY_SUMMARY_PLANES;
+}
+
+// Each move's row and column offset (svc.proto's Action), indexed by action.
+constexpr int kMoveRow[] = {SVC_V1_ACTION_ROWS};
+constexpr int kMoveCol[] = {SVC_V1_ACTION_COLS};
+
+constexpr std::uint8_t wall_gray() {
+#define SVC_WALL_GRAY(constant, name, number, r, g, b, gray) \
+  if (number == v1::CELL_WALL) return gray;
+  SVC_V1_CELLS(SVC_WALL_GRAY)
+#undef SVC_WALL_GRAY
+  return 0;
+}
+constexpr int cells_of_gray(int level) {
+  int n = 0;
+#define SVC_COUNT_GRAY(constant, name, number, r, g, b, gray) \
+  if (gray == level) ++n;
+  SVC_V1_CELLS(SVC_COUNT_GRAY)
+#undef SVC_COUNT_GRAY
+  return n;
+}
+// blocked_moves() reads a grey byte at the wall's level as a wall; that agrees with the
+// one-hot encoding's channel table (features.cc) only while no other cell kind shares it.
+static_assert(cells_of_gray(wall_gray()) == 1, "the wall's grey level must be its own");
+
+}  // namespace
+
+int bumped_move(std::span<const std::uint8_t> observation, std::span<const std::uint8_t> previous,
+                const FeatureSpec& spec, int last_action) {
+  if (last_action < 0 || last_action >= kMoves) return -1;
+  if (spec.encoding == Encoding::kMemory) {
+    const auto window = static_cast<std::size_t>(kLevelPlanes * spec.frame_cells);
+    if (previous.size() < window || observation.size() < window) return -1;
+    return std::equal(observation.begin(), observation.begin() + window, previous.begin())
+               ? last_action
+               : -1;
+  }
+  if (spec.frames < 2) return -1;
+  const auto* newest = observation.data() + (spec.frames - 1) * spec.frame_cells;
+  const auto* before = newest - spec.frame_cells;
+  return std::equal(newest, newest + spec.frame_cells, before) ? last_action : -1;
+}
+
+MemorySummaries memory_summaries(std::span<const std::uint8_t> observation,
+                                 const FeatureSpec& spec) {
+  const std::size_t plane = static_cast<std::size_t>(spec.frame_cells);
+  const std::size_t first = static_cast<std::size_t>(summary_plane(spec)) * plane;
+  return {observation[first], observation[first + plane]};
+}
+
+std::uint8_t blocked_moves(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
+  const int c = spec.side / 2;
+  const std::uint8_t* plane = spec.encoding == Encoding::kMemory
+                                  ? observation.data() + v1::MEMORY_KIND_WALL * spec.frame_cells
+                                  : observation.data() + (spec.frames - 1) * spec.frame_cells;
+  std::uint8_t blocked = 0;
+  for (int a = 0; a < kMoves; ++a) {
+    const std::uint8_t v = plane[(c + kMoveRow[a]) * spec.side + c + kMoveCol[a]];
+    const bool wall = spec.encoding == Encoding::kMemory ? v != 0 : v == wall_gray();
+    blocked |= static_cast<std::uint8_t>(wall) << a;
+  }
+  return blocked;
+}
+
+bool walled_in(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
+  return blocked_moves(observation, spec) == 0xF;
+}
+
+std::uint8_t compass_actions(std::span<const std::uint8_t> observation, const FeatureSpec& spec) {
+  if (spec.encoding != Encoding::kMemory || !spec.compass) return 0;
+  const std::uint8_t* c =
+      observation.data() + static_cast<std::size_t>(compass_plane(spec)) * spec.frame_cells;
+  for (int target = 0; target < kCompassTargets; ++target) {  // dirt, then frontier
+    std::uint8_t moves = 0;
+    for (int a = 0; a < kMoves; ++a)
+      if (c[static_cast<std::size_t>(kCompassTargetPlanes * target + a) * spec.frame_cells])
+        moves |= static_cast<std::uint8_t>(1u << a);
+    if (moves) return moves;
+  }
+  return static_cast<std::uint8_t>(1u << kStopAction);
+}
+
+}  // namespace svc::agent
