@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "memory_layout.h"
 #include "svc/agent/observation_queries.h"
 
 namespace svc::agent {
@@ -24,22 +25,11 @@ constexpr std::array<std::int8_t, 256> make_channels() {
 }
 constexpr auto kChannel = make_channels();
 
-// The memory observation's planes (svc.proto, OBSERVATION_MODE_MEMORY; svc/v1/vocabulary.h):
-// a level's, one per MemoryKind; after the levels the summaries, reachable known dirt then
-// frontier; then the compass's, for each target a plane per move and one for its distance.
-constexpr int kLevelPlanes = SVC_V1_MEMORY_LEVEL_PLANES;
+using namespace memory_layout;  // the memory observation's planes, the cells' grey levels
 constexpr int kMoves = SVC_V1_MOVES;
-constexpr int kCompassTargets = SVC_V1_MEMORY_COMPASS_TARGETS;
-constexpr int kCompassTargetPlanes = SVC_V1_MEMORY_COMPASS_TARGET_PLANES;
 constexpr int kCoarseKinds[] = {v1::MEMORY_KIND_UNKNOWN, v1::MEMORY_KIND_WALL,
                                 v1::MEMORY_KIND_DIRT};
 static_assert(SVC_V1_MEMORY_SUMMARY_PLANES == 2, "append_memory reads two summaries");
-int summary_plane(const FeatureSpec& s) {
-  return kLevelPlanes * s.levels;
-}
-int compass_plane(const FeatureSpec& s) {
-  return summary_plane(s) + SVC_V1_MEMORY_SUMMARY_PLANES;
-}
 
 // The inputs: the summaries as four, the compass as each target's move bits, then each
 // target's distance.

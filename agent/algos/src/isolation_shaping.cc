@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "memory_layout.h"
 #include "svc/v1/vocabulary.h"
 
 namespace svc::agent {
@@ -11,14 +12,6 @@ namespace {
 constexpr int kRow[] = {SVC_V1_ACTION_ROWS};
 constexpr int kCol[] = {SVC_V1_ACTION_COLS};
 constexpr int kMoves = SVC_V1_MOVES;
-
-constexpr std::uint8_t dirt_gray() {
-#define SVC_DIRT_GRAY(constant, name, number, r, g, b, gray) \
-  if (number == v1::CELL_DIRT) return gray;
-  SVC_V1_CELLS(SVC_DIRT_GRAY)
-#undef SVC_DIRT_GRAY
-  return 0;
-}
 
 // Whether window cell (row, col) is dirt; outside the window counts as not.
 class DirtWindow {
@@ -30,7 +23,7 @@ class DirtWindow {
       dirt_value_ = 0;  // any nonzero byte: level 0 is one-hot 0/255
     } else if (spec.encoding == Encoding::kCellOneHot) {
       plane_ = observation.data() + (spec.frames - 1) * spec.frame_cells;  // the newest frame
-      dirt_value_ = dirt_gray();
+      dirt_value_ = memory_layout::cell_gray(v1::CELL_DIRT);
     } else {
       throw std::invalid_argument("isolation shaping needs the one-hot or memory encoding");
     }

@@ -3,38 +3,21 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "memory_layout.h"
 #include "svc/v1/vocabulary.h"
 
 namespace svc::agent {
 namespace {
 
-// The memory observation's planes (svc.proto, OBSERVATION_MODE_MEMORY; svc/v1/vocabulary.h):
-// a level's, one per MemoryKind; after the levels the summaries, reachable known dirt then
-// frontier; then the compass's, for each target a plane per move and one for its distance.
-// (features.cc reads the same layout for the memory encoding.)
-constexpr int kLevelPlanes = SVC_V1_MEMORY_LEVEL_PLANES;
+using namespace memory_layout;  // the memory observation's planes, the cells' grey levels
 constexpr int kMoves = SVC_V1_MOVES;
-constexpr int kCompassTargets = SVC_V1_MEMORY_COMPASS_TARGETS;
-constexpr int kCompassTargetPlanes = SVC_V1_MEMORY_COMPASS_TARGET_PLANES;
 static_assert(SVC_V1_MEMORY_SUMMARY_PLANES == 2, "memory_summaries reads two summaries");
-int summary_plane(const FeatureSpec& s) {
-  return kLevelPlanes * s.levels;
-}
-int compass_plane(const FeatureSpec& s) {
-  return summary_plane(s) + SVC_V1_MEMORY_SUMMARY_PLANES;
-}
 
 // Each move's row and column offset (svc.proto's Action), indexed by action.
 constexpr int kMoveRow[] = {SVC_V1_ACTION_ROWS};
 constexpr int kMoveCol[] = {SVC_V1_ACTION_COLS};
 
-constexpr std::uint8_t wall_gray() {
-#define SVC_WALL_GRAY(constant, name, number, r, g, b, gray) \
-  if (number == v1::CELL_WALL) return gray;
-  SVC_V1_CELLS(SVC_WALL_GRAY)
-#undef SVC_WALL_GRAY
-  return 0;
-}
+constexpr std::uint8_t kWallGray = cell_gray(v1::CELL_WALL);
 constexpr int cells_of_gray(int level) {
   int n = 0;
 #define SVC_COUNT_GRAY(constant, name, number, r, g, b, gray) \
@@ -45,7 +28,7 @@ constexpr int cells_of_gray(int level) {
 }
 // blocked_moves() reads a grey byte at the wall's level as a wall; that agrees with the
 // one-hot encoding's channel table (features.cc) only while no other cell kind shares it.
-static_assert(cells_of_gray(wall_gray()) == 1, "the wall's grey level must be its own");
+static_assert(cells_of_gray(kWallGray) == 1, "the wall's grey level must be its own");
 
 }  // namespace
 
@@ -80,7 +63,7 @@ std::uint8_t blocked_moves(std::span<const std::uint8_t> observation, const Feat
   std::uint8_t blocked = 0;
   for (int a = 0; a < kMoves; ++a) {
     const std::uint8_t v = plane[(c + kMoveRow[a]) * spec.side + c + kMoveCol[a]];
-    const bool wall = spec.encoding == Encoding::kMemory ? v != 0 : v == wall_gray();
+    const bool wall = spec.encoding == Encoding::kMemory ? v != 0 : v == kWallGray;
     blocked |= static_cast<std::uint8_t>(wall) << a;
   }
   return blocked;
