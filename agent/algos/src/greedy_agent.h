@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "svc/agent/agent.h"
-#include "svc/agent/greedy_planner.h"
 #include "svc/agent/registry.h"
+#include "svc/planner/greedy_planner.h"
 
 namespace svc::agent {
 
@@ -18,8 +18,8 @@ class GreedyAgent : public Agent {
   void observe(const Transition& transition) override;
 
  private:
-  GreedyPlannerOptions planner_options_;
-  std::vector<GreedyPlanner> planners_;
+  planner::GreedyPlannerOptions planner_options_;
+  std::vector<planner::GreedyPlanner> planners_;
 };
 
 }  // namespace svc::agent

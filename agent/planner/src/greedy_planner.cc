@@ -1,4 +1,4 @@
-#include "svc/agent/greedy_planner.h"
+#include "svc/planner/greedy_planner.h"
 
 #include <algorithm>
 #include <array>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace svc::agent {
+namespace svc::planner {
 namespace {
 
 // The moves (the actions but STOP) and each one's row and column offset: svc.proto's Action.
@@ -339,4 +339,4 @@ int GreedyPlanner::act(std::span<const std::uint8_t> observation) {
   return last_action_;
 }
 
-}  // namespace svc::agent
+}  // namespace svc::planner

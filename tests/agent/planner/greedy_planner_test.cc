@@ -1,7 +1,7 @@
 // The greedy planner against the real simulator, in-process: it cleans every dirt cell it
 // can reach without heavy dirt, within a stated multiple of the optimal number of moves, never
 // touches a wall, and stops when it is done.
-#include "svc/agent/greedy_planner.h"
+#include "svc/planner/greedy_planner.h"
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -13,14 +13,14 @@
 #include "planner_test_util.h"
 #include "svc/sim/env.h"
 
-using svc::agent::Belief;
-using svc::agent::GreedyPlanner;
-using svc::agent::GreedyPlannerOptions;
-using svc::agent::ObservationEncoding;
+using svc::planner::Belief;
+using svc::planner::GreedyPlanner;
+using svc::planner::GreedyPlannerOptions;
+using svc::planner::ObservationEncoding;
 using svc::sim::Collision;
 using svc::sim::Config;
 using svc::sim::Env;
-namespace t = svc::agent::testing;
+namespace t = svc::planner::testing;
 
 namespace {
 

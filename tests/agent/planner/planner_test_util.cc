@@ -7,7 +7,7 @@
 
 #include "svc/sim/random.h"
 
-namespace svc::agent::testing {
+namespace svc::planner::testing {
 
 using svc::sim::Cell;
 
@@ -153,4 +153,4 @@ std::string random_text_map(int h, int w, int dirt, double wall_p, double heavy_
   return text;
 }
 
-}  // namespace svc::agent::testing
+}  // namespace svc::planner::testing

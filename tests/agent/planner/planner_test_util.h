@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "svc/agent/greedy_planner.h"
+#include "svc/planner/greedy_planner.h"
 #include "svc/sim/env.h"
 
-namespace svc::agent::testing {
+namespace svc::planner::testing {
 
 struct EpisodeResult {
   svc::sim::EpisodeStats stats;
@@ -41,4 +41,4 @@ svc::sim::Config text_map_config(const std::string& text,
 std::string random_text_map(int h, int w, int dirt, double wall_p, double heavy_p,
                             std::uint64_t seed);
 
-}  // namespace svc::agent::testing
+}  // namespace svc::planner::testing

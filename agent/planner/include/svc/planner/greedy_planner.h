@@ -16,9 +16,9 @@
 
 #include "svc/v1/vocabulary.h"
 
-namespace svc::agent {
+namespace svc::planner {
 
-#define SVC_AGENT_PLANNER_ACTION(constant, name, number, row, col) constant = number,
+#define SVC_PLANNER_ACTION(constant, name, number, row, col) constant = number,
 
 // How an observation encodes a cell (the `gray` and `cells` observation modes of
 // docs/world.md, The sensor window).
@@ -52,7 +52,7 @@ class GreedyPlanner {
  public:
   // The action numbers kUp, kLeft, kRight, kDown, kStop: svc.proto's Action (docs/world.md,
   // Actions).
-  enum : int { SVC_V1_ACTIONS(SVC_AGENT_PLANNER_ACTION) };
+  enum : int { SVC_V1_ACTIONS(SVC_PLANNER_ACTION) };
 
   // Throws std::invalid_argument for a view radius below 1.
   explicit GreedyPlanner(GreedyPlannerOptions options = {});
@@ -120,6 +120,6 @@ class GreedyPlanner {
   std::uint64_t plans_ = 0, relocalisations_ = 0, bumps_ = 0;
 };
 
-#undef SVC_AGENT_PLANNER_ACTION
+#undef SVC_PLANNER_ACTION
 
-}  // namespace svc::agent
+}  // namespace svc::planner
