@@ -1,7 +1,8 @@
 # svc-agent: train and evaluate any registered agent against one or several svc-servers.
 find_package(CLI11 REQUIRED)
 
-add_library(svc_agent_cli STATIC run.cc summary.cc training_checkpoint.cc training_log.cc)
+add_library(svc_agent_cli STATIC train.cc eval.cc film.cc run_setup.cc summary.cc
+  training_checkpoint.cc training_log.cc)
 target_include_directories(svc_agent_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(svc_agent_cli PUBLIC svc_agents PRIVATE svc_record svc_warnings)
 

@@ -1,5 +1,5 @@
 // What `svc-agent train` and `svc-agent eval` do, apart from parsing the command line, so
-// tests and the benchmark can run them in-process.
+// tests and the benchmark can run them in-process (train.cc, eval.cc; eval's --record: film.cc).
 #pragma once
 
 #include <atomic>
@@ -10,7 +10,7 @@
 
 #include "svc/agent/evaluator.h"
 #include "svc/agent/parameters.h"
-#include "svc/agent/registry.h"
+#include "svc/agent/registry.h"  // default_registry(): main.cc and the tests reach it from here
 #include "svc/agent/trainer.h"
 
 namespace svc::agent {
@@ -37,9 +37,6 @@ struct RunOptions {
   std::string record;        // film the episode of `seed` to this GIF or video
   int record_frames = 2000;  // at most this many frames
 };
-
-// A registry holding the built-in agents.
-Registry& default_registry();
 
 // Trains and, with `save`, writes the checkpoint: every `save_every_s`, at the end, when
 // interrupted, and before an error leaves (the error is then rethrown; a lost server is a

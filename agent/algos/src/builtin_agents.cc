@@ -26,4 +26,13 @@ void register_builtin_agents(Registry& r) {
         [](AgentOptions& o) { return std::make_unique<GreedyAgent>(o); });
 }
 
+Registry& default_registry() {
+  static Registry* r = [] {
+    auto* reg = new Registry;
+    register_builtin_agents(*reg);
+    return reg;
+  }();
+  return *r;
+}
+
 }  // namespace svc::agent

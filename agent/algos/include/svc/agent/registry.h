@@ -47,4 +47,7 @@ class Registry {
 // random, reinforce, svc-a2c, a2c, ppo, compass, greedy.
 void register_builtin_agents(Registry& registry);
 
+// A registry holding the built-in agents.
+Registry& default_registry();
+
 }  // namespace svc::agent
