@@ -1,4 +1,5 @@
-// Every row of the reward table (docs/world.md, Rewards and episode end), bump mode and truncation, on a map drawn by hand.
+// Every row of the reward table (docs/world.md, Rewards and episode end), bump mode and truncation,
+// on a map drawn by hand.
 #include <catch2/catch.hpp>
 
 #include "sim_test_util.h"
