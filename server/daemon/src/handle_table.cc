@@ -17,26 +17,23 @@ HandleTable::HandleTable() {
 }
 
 HandleTable::Reservation::Reservation(Reservation&& other) noexcept
-    : table_(std::exchange(other.table_, nullptr)), copies_(other.copies_), cells_(other.cells_) {}
+    : table_(std::exchange(other.table_, nullptr)), footprint_(other.footprint_) {}
 
 HandleTable::Reservation::~Reservation() {
-  if (table_) table_->release(copies_, cells_);
+  if (table_) table_->release(footprint_);
 }
 
-HandleTable::Reservation HandleTable::reserve(
-    std::uint64_t copies, std::uint64_t cells,
-    const std::function<void(std::uint64_t, std::uint64_t)>& check) {
+HandleTable::Reservation HandleTable::reserve(const Footprint& footprint,
+                                              const std::function<void(const Footprint&)>& check) {
   std::lock_guard lock(mutex_);
-  check(copies_total_, cells_total_);
-  copies_total_ += copies;
-  cells_total_ += cells;
-  return Reservation(this, copies, cells);
+  check(in_use_);
+  in_use_ += footprint;
+  return Reservation(this, footprint);
 }
 
-void HandleTable::release(std::uint64_t copies, std::uint64_t cells) {
+void HandleTable::release(const Footprint& footprint) {
   std::lock_guard lock(mutex_);
-  copies_total_ -= copies;
-  cells_total_ -= cells;
+  in_use_ -= footprint;
 }
 
 std::shared_ptr<Handle> HandleTable::add(Handle handle, Reservation reservation) {
@@ -44,7 +41,8 @@ std::shared_ptr<Handle> HandleTable::add(Handle handle, Reservation reservation)
   std::lock_guard lock(mutex_);
   shared->id = next_id_++;
   if (next_id_ == 0) next_id_ = 1;
-  // The reservation's copies and cells are the handle's now.
+  // The reservation is the handle's footprint now.
+  shared->footprint = reservation.footprint_;
   reservation.table_ = nullptr;
   handles_.emplace(shared->id, shared);
   ++handles_per_owner_[shared->owner];
@@ -95,8 +93,7 @@ ClosedHandle HandleTable::erase(Map::iterator it, Clock::time_point now) {
     handles_per_owner_.erase(owner);
   }
   const int copies = h->env->size();
-  copies_total_ -= static_cast<std::uint64_t>(copies);
-  cells_total_ -= h->cells;
+  in_use_ -= h->footprint;
   const double idle_s = std::chrono::duration<double>(now - h->last_used).count();
   return ClosedHandle{h->id, h->owner, copies, idle_s, std::move(h)};
 }
@@ -131,12 +128,12 @@ std::size_t HandleTable::clients() const {
 
 std::uint64_t HandleTable::copies_total() const {
   std::lock_guard lock(mutex_);
-  return copies_total_;
+  return in_use_.copies;
 }
 
-std::uint64_t HandleTable::cells_total() const {
+Footprint HandleTable::in_use() const {
   std::lock_guard lock(mutex_);
-  return cells_total_;
+  return in_use_;
 }
 
 }  // namespace svc::daemon

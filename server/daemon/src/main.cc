@@ -80,8 +80,13 @@ int main(int argc, char** argv) {
   app.add_option("--max-grid-side", limits.max_grid_side, "largest height or width, in cells")
       ->capture_default_str();
   app.add_option("--max-cells-total", limits.max_cells_total,
-                 "cells (copies x height x width) across all handles: bounds memory")
+                 "cells (copies x height x width) across all handles")
       ->capture_default_str();
+  app.add_option("--max-memory-total", limits.max_memory_total,
+                 "bytes the copies of all handles may hold, as each make is charged (a unit "
+                 "such as 512MiB or 8GiB may follow the number)")
+      ->capture_default_str()
+      ->transform(CLI::AsSizeValue(false));
   app.add_option("--max-message-bytes", limits.max_message_bytes,
                  "largest request; ZeroMQ drops peers sending more (ZMQ_MAXMSGSIZE)")
       ->capture_default_str();
@@ -196,10 +201,13 @@ int main(int argc, char** argv) {
               g.clients = core.handles().clients();
               g.handles = core.handles().size();
               g.copies = core.handles().copies_total();
-              g.cells = core.handles().cells_total();
+              const svc::daemon::Footprint in_use = core.handles().in_use();
+              g.cells = in_use.cells;
+              g.memory_bytes = in_use.bytes;
               g.worker_queue_depth = loop.worker_queue_depth();
               g.max_copies_total = limits.max_copies_total;
               g.max_cells_total = limits.max_cells_total;
+              g.max_memory_total = limits.max_memory_total;
               g.start_time_seconds = started;
               svc::daemon::read_process_gauges(g);
               return svc::daemon::metrics_page(*core.metrics(), g);
@@ -217,11 +225,12 @@ int main(int argc, char** argv) {
     pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
     log->info(
         "svc-server {} serving protocol v{} on {} ({} threads); limits: {} copies total, {} per "
-        "handle, grid side {}, {} cells total, message {} bytes, idle timeout {} s",
+        "handle, grid side {}, {} cells total, {} bytes of copies total, message {} bytes, idle "
+        "timeout {} s",
         svc::daemon::server_version(), static_cast<int>(svc::v1::PROTOCOL_VERSION_CURRENT),
         endpoint, threads, limits.max_copies_total, limits.max_copies_per_handle,
-        limits.max_grid_side, limits.max_cells_total, limits.max_message_bytes,
-        limits.idle_timeout_s);
+        limits.max_grid_side, limits.max_cells_total, limits.max_memory_total,
+        limits.max_message_bytes, limits.idle_timeout_s);
     if (!endpoint_file.empty()) write_endpoint_file(endpoint_file, endpoint);
 
     loop.run(g_stop_signal);

@@ -127,11 +127,12 @@ std::string metrics_page(const RequestMetrics& m, const ServerGauges& g) {
   gauge(out, "svc_handles", "Handles open.", g.handles);
   gauge(out, "svc_copies", "Environment copies across all handles (makes in progress included).",
         g.copies);
-  gauge(out, "svc_cells",
-        "Cells (copies x height x width) across all handles, which is what bounds memory.",
-        g.cells);
+  gauge(out, "svc_cells", "Cells (copies x height x width) across all handles.", g.cells);
+  gauge(out, "svc_memory_bytes",
+        "Bytes the copies of all handles hold, as their makes were charged.", g.memory_bytes);
   gauge(out, "svc_copies_limit", "The server's --max-copies-total.", g.max_copies_total);
   gauge(out, "svc_cells_limit", "The server's --max-cells-total.", g.max_cells_total);
+  gauge(out, "svc_memory_limit_bytes", "The server's --max-memory-total.", g.max_memory_total);
   gauge(out, "svc_worker_queue_depth",
         "Slow requests (make, reset, render, close, big steps) waiting for a worker thread.",
         g.worker_queue_depth);

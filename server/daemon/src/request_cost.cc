@@ -20,7 +20,7 @@ constexpr std::uint64_t kRenderNsPerPixel = 30;  // draw and PNG-encode one pixe
 constexpr std::uint64_t kMapByteNs = 20;         // parse or decode one byte of a map file
 
 std::uint64_t cells_per_copy(const Handle& handle) {
-  return handle.cells / std::max<std::uint64_t>(1, handle.env->size());
+  return handle.footprint.cells / std::max<std::uint64_t>(1, handle.env->size());
 }
 
 // Copies a step is about to reset: those that ended last step (next-step autoreset) and
@@ -88,7 +88,7 @@ std::uint64_t request_cost_ns(const v1::Request& request, const Handle* handle) 
       return h * px * (panels_w + h) * px * kRenderNsPerPixel;
     }
     case v1::Request::kClose:
-      return handle ? handle->cells * kCellNs : 0;
+      return handle ? handle->footprint.cells * kCellNs : 0;
     case v1::Request::kHello:
     case v1::Request::kPing:
     case v1::Request::PAYLOAD_NOT_SET:

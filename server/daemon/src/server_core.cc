@@ -63,18 +63,40 @@ void check_make_limits(const Limits& limits, std::uint64_t copies, int height, i
                 std::to_string(limits.max_copies_per_handle) + " per handle");
 }
 
-// Copies and cells of a make against what all handles already use.
-void check_totals(const Limits& limits, std::uint64_t copies_in_use, std::uint64_t cells_in_use,
-                  std::uint64_t copies, std::uint64_t cells, int height, int width) {
-  refuse_if(copies_in_use + copies > limits.max_copies_total, "num_copies",
-            std::to_string(copies) + " copies asked, but " + std::to_string(copies_in_use) +
+// What one copy of `config` holds, measured on a copy built for the purpose (a ConfigError or
+// MapError comes from here as it would from building them all): its storage once reset, half
+// as much again for what an episode grows (the compass's fields through heavy dirt, built the
+// first time an episode needs them, are up to a third more; the search queues a few percent),
+// and its observation twice more for a reply (the message, then the frame sent).
+std::uint64_t copy_bytes(const sim::Config& config, sim::Autoreset autoreset) {
+  sim::VectorEnv probe(config, 1, 0, autoreset);
+  probe.reset();
+  return probe.heap_bytes() / 2 * 3 + 2 * probe.observation_size();
+}
+
+std::string mebibytes(std::uint64_t bytes) {
+  return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB";
+}
+
+// A make's footprint against what all handles already use.
+void check_totals(const Limits& limits, const Footprint& in_use, const Footprint& make, int height,
+                  int width) {
+  refuse_if(in_use.copies + make.copies > limits.max_copies_total, "num_copies",
+            std::to_string(make.copies) + " copies asked, but " + std::to_string(in_use.copies) +
                 " of the server's " + std::to_string(limits.max_copies_total) +
                 " are in use; close handles or ask for fewer");
-  refuse_if(cells_in_use + cells > limits.max_cells_total, "num_copies",
-            std::to_string(copies) + " copies of " + std::to_string(height) + "x" +
-                std::to_string(width) + " need " + std::to_string(cells) + " cells, but " +
-                std::to_string(cells_in_use) + " of the server's " +
+  refuse_if(in_use.cells + make.cells > limits.max_cells_total, "num_copies",
+            std::to_string(make.copies) + " copies of " + std::to_string(height) + "x" +
+                std::to_string(width) + " need " + std::to_string(make.cells) + " cells, but " +
+                std::to_string(in_use.cells) + " of the server's " +
                 std::to_string(limits.max_cells_total) + " are in use");
+  refuse_if(in_use.bytes + make.bytes > limits.max_memory_total, "num_copies",
+            std::to_string(make.copies) + " copies of this configuration hold " +
+                mebibytes(make.bytes) + " (" + std::to_string(make.bytes / make.copies) +
+                " bytes each), but " + mebibytes(in_use.bytes) + " of the server's " +
+                mebibytes(limits.max_memory_total) +
+                " are in use; close handles, or ask for fewer copies, a smaller view_radius or "
+                "fewer memory_levels");
 }
 
 // ResetRequest.seeds: copies[k] (or copy k when `copies` is empty) re-seeded with seeds[k].
@@ -327,19 +349,18 @@ void ServerCore::make(std::string_view client, const v1::MakeRequest& req, Reply
     height = map.height;
     width = map.width;
   }
-  const std::uint64_t cells = copies * static_cast<std::uint64_t>(height) * width;
   check_make_limits(limits_, copies, height, width);
+  const Footprint footprint{copies, copies * static_cast<std::uint64_t>(height) * width,
+                            copies * copy_bytes(config, autoreset)};
   // Counted now, built outside the table's lock.
-  HandleTable::Reservation room =
-      handles_.reserve(copies, cells, [&](std::uint64_t copies_in_use, std::uint64_t cells_in_use) {
-        check_totals(limits_, copies_in_use, cells_in_use, copies, cells, height, width);
-      });
+  HandleTable::Reservation room = handles_.reserve(footprint, [&](const Footprint& in_use) {
+    check_totals(limits_, in_use, footprint, height, width);
+  });
 
   Handle handle;
   handle.owner = std::string(client);
   handle.env =
       std::make_unique<sim::VectorEnv>(config, static_cast<int>(copies), req.seed(), autoreset);
-  handle.cells = cells;
   handle.last_used = now;
   fill_spec(*handle.env, height, width, &handle.spec);
   const std::shared_ptr<Handle> made = handles_.add(std::move(handle), std::move(room));

@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "heap_bytes.h"
+
 namespace svc::sim {
 namespace {
 
@@ -92,6 +94,10 @@ void BlockGrid::patch(Origin origin, int row, int col, Known before, Known after
   const std::size_t at = std::size_t(y) * side + x, plane = std::size_t(side) * side;
   out[plane * static_cast<int>(before) + at] = bytes_[plane_ * static_cast<int>(before) + b];
   out[plane * static_cast<int>(after) + at] = bytes_[plane_ * static_cast<int>(after) + b];
+}
+
+std::size_t BlockGrid::heap_bytes() const {
+  return heap_bytes_of(block_row_, block_col_, counts_, bytes_, encode_);
 }
 
 }  // namespace svc::sim

@@ -1,5 +1,7 @@
 #include "svc/sim/compass.h"
 
+#include "heap_bytes.h"
+
 namespace svc::sim {
 namespace {
 
@@ -87,6 +89,12 @@ void Compass::aim(const ExploredMap& map) {
       build_through(map, t);
     bearings_[t] = bearing(through_[t]);
   }
+}
+
+std::size_t Compass::heap_bytes() const {
+  std::size_t n = heap_bytes_of(known_);
+  for (int t = 0; t < kNumTargets; ++t) n += around_[t].heap_bytes() + through_[t].heap_bytes();
+  return n;
 }
 
 }  // namespace svc::sim

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "heap_bytes.h"
+
 namespace svc::sim {
 
 void DistanceField::reset(std::size_t cells, std::ptrdiff_t stride) {
@@ -160,6 +162,11 @@ void DistanceField::lower() {
         }
       },
       sort);
+}
+
+std::size_t DistanceField::heap_bytes() const {
+  return heap_bytes_of(distance_, raise_, lower_, queue_, recompute_, counts_, sorted_, deferred_,
+                       is_deferred_);
 }
 
 }  // namespace svc::sim

@@ -4,6 +4,7 @@
 #include <initializer_list>
 #include <string>
 
+#include "heap_bytes.h"
 #include "svc/sim/error.h"
 
 namespace svc::sim {
@@ -120,6 +121,13 @@ StepOutcome Env::step(int action) {
 const World& Env::world() const {
   if (!world_) throw Error(Error::Kind::kFailedPrecondition, "", "call reset() first");
   return *world_;
+}
+
+std::size_t Env::heap_bytes() const {
+  std::size_t n = heap_bytes_of(config_.map_data, config_.map_path, map_.cells, owned_obs_);
+  if (world_) n += sizeof(World) + world_->heap_bytes();
+  if (memory_) n += sizeof(MemoryObservation) + memory_->heap_bytes();
+  return n;
 }
 
 }  // namespace svc::sim

@@ -1,5 +1,7 @@
 #include "svc/sim/explored_map.h"
 
+#include "heap_bytes.h"
+
 namespace svc::sim {
 
 void ExploredMap::reset(const World& world) {
@@ -119,6 +121,10 @@ Known ExploredMap::at(int row, int col) const {
 bool ExploredMap::reachable(int row, int col) const {
   if (row < -pad_ || col < -pad_ || row >= height_ + pad_ || col >= width_ + pad_) return false;
   return flags_[padded_index(row, col)] & kReachable;
+}
+
+std::size_t ExploredMap::heap_bytes() const {
+  return heap_bytes_of(kinds_, flags_, stack_, changes_);
 }
 
 }  // namespace svc::sim

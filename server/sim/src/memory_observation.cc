@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "heap_bytes.h"
+
 namespace svc::sim {
 namespace {
 
@@ -97,6 +99,13 @@ void MemoryObservation::write(const World& world, std::uint8_t* obs, bool everyt
       std::memset(out + 4 * plane, distance, plane);
     written = b;
   }
+}
+
+std::size_t MemoryObservation::heap_bytes() const {
+  std::size_t n = explored_.heap_bytes() + compass_.heap_bytes() +
+                  heap_bytes_of(levels_, changes_, written_origin_);
+  for (const BlockGrid& level : levels_) n += level.heap_bytes();
+  return n;
 }
 
 }  // namespace svc::sim

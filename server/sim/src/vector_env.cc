@@ -3,6 +3,7 @@
 #include <cstring>
 #include <string>
 
+#include "heap_bytes.h"
 #include "svc/sim/error.h"
 
 namespace svc::sim {
@@ -152,6 +153,15 @@ std::vector<int> VectorEnv::final_copies() const {
 
 std::span<const std::uint8_t> VectorEnv::final_observation(int copy) const {
   return {final_obs_.data() + obs_size_ * copy, obs_size_};
+}
+
+std::size_t VectorEnv::heap_bytes() const {
+  std::size_t n = heap_bytes_of(obs_, envs_, rewards_, terminated_, truncated_, infos_,
+                                pending_reset_, has_final_, final_obs_, final_infos_);
+  for (const auto& env : envs_) n += sizeof(Env) + env->heap_bytes();
+  // The copies share one parsed file map.
+  if (const auto& map = envs_.front()->file_map()) n += sizeof(Map) + heap_bytes_of(map->cells);
+  return n;
 }
 
 }  // namespace svc::sim

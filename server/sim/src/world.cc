@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "heap_bytes.h"
+
 namespace svc::sim {
 
 World::World(const Config& config, const Map& map, Position start) : config_(&config) {
@@ -137,6 +139,10 @@ Cell World::cell(int row, int col) const {
 int World::visits(int row, int col) const {
   if (row < 0 || col < 0 || row >= height_ || col >= width_) return 0;
   return visits_[std::size_t(row + pad_) * stride_ + col + pad_];
+}
+
+std::size_t World::heap_bytes() const {
+  return heap_bytes_of(cells_, gray_, visits_);
 }
 
 }  // namespace svc::sim

@@ -466,6 +466,45 @@ TEST_CASE("limits are RESOURCE_EXHAUSTED, and freeing copies makes room again") 
   CHECK(c.core.handles().copies_total() == 12);
 }
 
+TEST_CASE("a make is charged the memory its copies hold, not only their cells") {
+  // 8 x 8 maps seen from radius 32 with five levels and the compass: 64 cells a copy, but
+  // ~1.2 MB of observation, explored map and its block grids.
+  v1::EnvConfig wide = small_config();
+  wide.set_height(8);
+  wide.set_width(8);
+  wide.set_view_radius(32);
+  wide.set_observation(v1::OBSERVATION_MODE_MEMORY);
+  wide.set_memory_levels(5);
+  wide.set_memory_compass(1);
+  Limits limits;
+  limits.max_memory_total = 64ull << 20;
+  Core c(limits);
+  // Far below every copy and cell limit, over the memory one.
+  v1::Request r;
+  *r.mutable_make()->mutable_config() = wide;
+  r.mutable_make()->set_num_copies(64);
+  const v1::Response refused = c.send(r);
+  require_error(refused, v1::Error::RESOURCE_EXHAUSTED, "num_copies");
+  CHECK_THAT(refused.error().message(), Catch::Contains("64 MiB"));
+  CHECK_THAT(refused.error().message(), Catch::Contains("view_radius"));
+  CHECK(c.core.handles().size() == 0);
+  CHECK(c.core.handles().in_use().bytes == 0);
+  // Each copy is charged at least what it holds, and the handle's charge is what is in use.
+  const std::uint64_t a = c.make(wide, 8);
+  const auto used = c.core.handles().in_use();
+  CHECK(used.copies == 8);
+  CHECK(used.cells == 8 * 64);
+  CHECK(used.bytes >= c.core.handles().find_own(a, "alice")->env->heap_bytes());
+  CHECK(used.bytes < limits.max_memory_total);
+  // The default map of the same server fits beside it; closing gives the bytes back.
+  c.make(small_config(), 8);
+  v1::Request close;
+  close.mutable_close()->set_handle(a);
+  REQUIRE(c.send(close).has_close());
+  CHECK(c.core.handles().in_use().bytes < used.bytes);
+  CHECK(c.core.handles().in_use().copies == 8);
+}
+
 TEST_CASE("handles idle past the timeout are reaped, used ones are not") {
   Limits limits;
   limits.idle_timeout_s = 10;

@@ -142,6 +142,34 @@ TEST_CASE("limits set on the command line are announced and enforced") {
   CHECK(client.make(config, 2).handle != 0);
 }
 
+TEST_CASE("the memory limit takes a unit, is announced, and refuses a make over it") {
+  ServerProcess server(SVC_SERVER_BINARY, {"--max-memory-total", "16MiB"});
+  svc::Client client(server.endpoint());
+  CHECK(client.hello().limits().max_memory_total() == 16u << 20);
+  CHECK_THAT(server.log(), Catch::Contains(std::to_string(16u << 20) + " bytes of copies total"));
+  // 16 copies of 100 x 100 with the memory observation hold ~5 MB; 64 would be ~20 MB.
+  v1::EnvConfig memory;
+  memory.set_observation(v1::OBSERVATION_MODE_MEMORY);
+  memory.set_memory_compass(1);
+  const auto kept = client.make(memory, 16).handle;
+  try {
+    client.make(memory, 48);
+    FAIL("a make over --max-memory-total was accepted");
+  } catch (const svc::ServerError& e) {
+    CHECK(e.code() == v1::Error::RESOURCE_EXHAUSTED);
+    CHECK(e.field() == "num_copies");
+    CHECK_THAT(e.what(), Catch::Contains("16 MiB"));
+  }
+  // The refusal lost nothing: the first handle steps on.
+  client.reset(kept);
+  CHECK(client.step(kept, std::vector<std::uint8_t>(16, 0)).num_copies == 16);
+}
+
+TEST_CASE("a --max-memory-total that is no size is refused at start-up") {
+  const std::string bad = std::string(SVC_SERVER_BINARY) + " --max-memory-total lots 2> /dev/null";
+  CHECK(std::system(bad.c_str()) != 0);
+}
+
 TEST_CASE("a handle idle past --idle-timeout is reaped and logged, then it is NOT_FOUND") {
   ServerProcess server(SVC_SERVER_BINARY, {"--idle-timeout", "1"});
   svc::Client client(server.endpoint());

@@ -7,6 +7,7 @@ add_executable(sim_tests
   map_file_test.cc
   determinism_test.cc
   vector_env_test.cc
+  heap_bytes_test.cc
   render_test.cc
   cell_test.cc
   explored_map_test.cc

@@ -22,12 +22,32 @@ namespace svc::daemon {
 
 using Clock = std::chrono::steady_clock;
 
+// What a handle takes of the server's limits (Limits): its copies, their cells, and the memory
+// they hold.
+struct Footprint {
+  std::uint64_t copies = 0;
+  std::uint64_t cells = 0;  // copies x height x width
+  std::uint64_t bytes = 0;  // what the copies hold, as make() estimates it
+  Footprint& operator+=(const Footprint& o) {
+    copies += o.copies;
+    cells += o.cells;
+    bytes += o.bytes;
+    return *this;
+  }
+  Footprint& operator-=(const Footprint& o) {
+    copies -= o.copies;
+    cells -= o.cells;
+    bytes -= o.bytes;
+    return *this;
+  }
+};
+
 struct Handle {
   std::uint64_t id = 0;
   std::string owner;  // the routing id of the client that made it
   std::unique_ptr<sim::VectorEnv> env;
   v1::EnvSpec spec;
-  std::uint64_t cells = 0;      // copies x height x width, counted against Limits::max_cells_total
+  Footprint footprint;
   Clock::time_point last_used;  // guarded by the table's lock
 };
 
@@ -46,7 +66,7 @@ class HandleTable {
  public:
   HandleTable();
 
-  // Room for copies and cells, counted before the handle is built, so that two makes served
+  // Room for a footprint, counted before the handle is built, so that two makes served
   // at once cannot both pass a limit only one of them fits under. Given back when dropped
   // unless add() took it.
   class Reservation {
@@ -57,16 +77,15 @@ class HandleTable {
 
    private:
     friend class HandleTable;
-    Reservation(HandleTable* table, std::uint64_t copies, std::uint64_t cells)
-        : table_(table), copies_(copies), cells_(cells) {}
+    Reservation(HandleTable* table, const Footprint& footprint)
+        : table_(table), footprint_(footprint) {}
     HandleTable* table_;
-    std::uint64_t copies_, cells_;
+    Footprint footprint_;
   };
 
-  // `check(copies_in_use, cells_in_use)` throws when `copies` and `cells` more do not fit.
-  Reservation reserve(
-      std::uint64_t copies, std::uint64_t cells,
-      const std::function<void(std::uint64_t copies_in_use, std::uint64_t cells_in_use)>& check);
+  // `check(in_use)` throws when `footprint` more does not fit.
+  Reservation reserve(const Footprint& footprint,
+                      const std::function<void(const Footprint& in_use)>& check);
 
   // Takes the handle and its reservation, gives it a fresh id (never 0, never reused by this
   // process, and unlikely to be one an earlier server process gave out) and returns it.
@@ -92,20 +111,19 @@ class HandleTable {
   // Clients holding at least one handle.
   std::size_t clients() const;
   std::uint64_t copies_total() const;
-  std::uint64_t cells_total() const;
+  Footprint in_use() const;  // reserved footprints included
 
  private:
   using Map = std::unordered_map<std::uint64_t, std::shared_ptr<Handle>>;
   Map::iterator find(std::uint64_t id, std::string_view client);
   ClosedHandle erase(Map::iterator it, Clock::time_point now);
-  void release(std::uint64_t copies, std::uint64_t cells);
+  void release(const Footprint& footprint);
 
   mutable std::mutex mutex_;
   Map handles_;
   std::unordered_map<std::string, int> handles_per_owner_;  // for clients(), without a scan
   std::uint64_t next_id_;
-  std::uint64_t copies_total_ = 0;  // reserved ones included
-  std::uint64_t cells_total_ = 0;
+  Footprint in_use_;  // reserved footprints included
 };
 
 }  // namespace svc::daemon

@@ -15,9 +15,14 @@ struct Limits {
   // Inbound; ZeroMQ drops the connection of a peer that sends more (ZMQ_MAXMSGSIZE).
   std::uint64_t max_message_bytes = 64ull << 20;
   std::uint32_t idle_timeout_s = 600;  // 0: handles are never reaped
-  // Cells (copies x height x width) across all handles: memory is what a big make costs, and
-  // copies and sides alone cannot bound it (4096 copies of 1024 x 1024 would be 12 GiB).
+  // Cells (copies x height x width) across all handles: the work of generating and freeing
+  // maps, which copies and sides alone cannot bound.
   std::uint64_t max_cells_total = 1ull << 28;
+  // Bytes the copies of all handles hold, as make() charges them: cells alone cannot bound
+  // memory, since a copy's observation and explored map grow with view_radius and
+  // memory_levels, not with its cells (256 copies of 8 x 8 at view_radius 32 with five
+  // memory levels and the compass hold 300 MiB: 16,384 cells).
+  std::uint64_t max_memory_total = 8ull << 30;
   // Largest raw picture a render may produce; PNG is encoded from it.
   std::uint64_t max_render_bytes = 256ull << 20;
 

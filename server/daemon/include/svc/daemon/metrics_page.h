@@ -15,9 +15,11 @@ struct ServerGauges {
   std::uint64_t handles = 0;
   std::uint64_t copies = 0;
   std::uint64_t cells = 0;
+  std::uint64_t memory_bytes = 0;        // what the copies hold, as their makes were charged
   std::uint64_t worker_queue_depth = 0;  // slow requests waiting for a worker thread
   std::uint64_t max_copies_total = 0;
   std::uint64_t max_cells_total = 0;
+  std::uint64_t max_memory_total = 0;
   double start_time_seconds = 0;  // since the Unix epoch
   double cpu_seconds = 0;         // user + system, every thread
   std::uint64_t resident_bytes = 0;

@@ -40,6 +40,8 @@ class BlockGrid {
 
   int scale() const { return scale_; }
 
+  std::size_t heap_bytes() const;  // as World's
+
  private:
   std::size_t block_of(int row, int col) const {
     return std::size_t(block_row_[row + radius_]) * cols_ + block_col_[col + radius_];

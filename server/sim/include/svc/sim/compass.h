@@ -44,6 +44,8 @@ class Compass {
   void update(const ExploredMap& map);
   const Bearing& bearing(Target t) const { return bearings_[t]; }
 
+  std::size_t heap_bytes() const;  // as World's
+
  private:
   // The bearings from the robot's cell, off the fields.
   void aim(const ExploredMap& map);

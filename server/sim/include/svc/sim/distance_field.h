@@ -56,6 +56,8 @@ class DistanceField {
   bool at(std::size_t index, std::uint32_t d) const { return distance_[index] == d; }
   Role role(Known kind) const { return roles_[static_cast<int>(kind)]; }
 
+  std::size_t heap_bytes() const;  // as World's
+
  private:
   struct Entry {
     std::uint32_t index, distance;

@@ -67,6 +67,7 @@ class Env {
   // Bounds of one step's reward under this configuration and map size.
   double reward_min() const { return reward_min_; }
   double reward_max() const { return reward_max_; }
+  std::size_t heap_bytes() const;  // as World::heap_bytes(); the shared file map not included
 
  private:
   Config config_;

@@ -74,6 +74,8 @@ class ExploredMap {
   std::span<const Known> padded_kinds() const { return kinds_; }
   std::size_t robot_index() const { return robot_; }
 
+  std::size_t heap_bytes() const;  // as World's
+
  private:
   enum Flag : std::uint8_t { kReachable = 1, kFrontier = 2 };
 

@@ -37,6 +37,8 @@ class MemoryObservation {
   const ExploredMap& explored() const { return explored_; }
   static constexpr int kCompassPlanes = 5 * Compass::kNumTargets;
 
+  std::size_t heap_bytes() const;  // as World's
+
  private:
   void apply_changes();
   void write(const World& world, std::uint8_t* obs, bool everything);

@@ -59,6 +59,7 @@ class VectorEnv {
   std::vector<int> final_copies() const;
   std::span<const std::uint8_t> final_observation(int copy) const;
   const EpisodeStats& final_info(int copy) const { return final_infos_[copy]; }
+  std::size_t heap_bytes() const;  // as World::heap_bytes(), the shared file map once
 
  private:
   std::uint64_t seed_;

@@ -52,6 +52,10 @@ class World {
   const std::uint8_t* padded_gray() const { return gray_.data(); }
   std::size_t robot_index() const { return robot_; }
 
+  // The bytes its storage holds on the heap (capacities, not sizes): what a server counts
+  // against its memory limit.
+  std::size_t heap_bytes() const;
+
  private:
   void enter(std::size_t index, Cell becomes);
 
