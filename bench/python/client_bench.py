@@ -6,11 +6,12 @@
 (a) batched steps: SvcVectorEnv against the C++ client (bench/python/client_rate) on the
     same server, N copies a request, their windows taken in turn so that the machine's load
     hits both alike; also the Python client through protobuf's parser (the path before
-    svc_client.wire), with the reply walked in Python (no compiled reply reader, the
-    metrics still read by its compiled Infos reader) and with numpy decoding the metrics
-    (no _reply_reader.so at all), in the same windows;
+    svc_client read replies itself), with the reply walked in Python (reply_decoder: no
+    compiled reply reader, the metrics still read by its compiled Infos reader) and with numpy
+    decoding the metrics (no _reply_reader.so at all), in the same windows;
 (b) where a Python step's time goes at 256 copies: sending, waiting for the reply, reading
-    it (svc_client.wire, and protobuf's parser on the same bytes), shaping Gymnasium's infos;
+    it (compiled_reader, else reply_decoder; and protobuf's parser on the same bytes),
+    shaping Gymnasium's infos;
 (c) with Stable-Baselines3 (when importable; ../shared/vendor beside the checkout): SvcVecEnv
     against DummyVecEnv of single SvcEnvs at 16 copies, env steps alone and A2C training.
 
@@ -41,7 +42,8 @@ for _name in ("stable-baselines3-2.4.1", "gymnasium-1.3.0"):
     if (VENDOR / _name).is_dir() and str(VENDOR / _name) not in sys.path:
         sys.path.append(str(VENDOR / _name))
 
-from svc_client import Connection, SvcEnv, SvcTimeout, SvcVectorEnv, wire  # noqa: E402
+from svc_client import (Connection, SvcEnv, SvcTimeout, SvcVectorEnv,  # noqa: E402
+                        compiled_reader, reply_decoder)
 from svc_client._proto import pb  # noqa: E402
 from svc_client.batch import decode_batch  # noqa: E402
 # The SB3 section's task: the learning tests' small maps with bumps (long episodes).
@@ -136,32 +138,33 @@ class CppClient:
 
 @contextmanager
 def protobuf_parser() -> Iterator[None]:
-    """Replies read by protobuf's parser and decode_batch: the client before svc_client.wire."""
-    fast, compiled = wire.read_batch_payload, wire.reply_reader
+    """Replies read by protobuf's parser and decode_batch: the client before it read replies
+    itself."""
+    fast, compiled = reply_decoder.read_batch_payload, compiled_reader.reply_reader
 
     def refuse(*_: Any) -> Any:
-        raise wire.WireFormatError("benchmark: protobuf's parser")
+        raise reply_decoder.WireFormatError("benchmark: protobuf's parser")
 
-    wire.read_batch_payload, wire.reply_reader = refuse, None
+    reply_decoder.read_batch_payload, compiled_reader.reply_reader = refuse, None
     try:
         yield
     finally:
-        wire.read_batch_payload, wire.reply_reader = fast, compiled
+        reply_decoder.read_batch_payload, compiled_reader.reply_reader = fast, compiled
 
 
 @contextmanager
 def python_walk(numpy_metrics: bool = False) -> Iterator[None]:
-    """svc_client.wire without the compiled reply reader: the reply's fields walked in
-    Python, the metrics read by the compiled Infos reader or (``numpy_metrics``) by numpy
-    (the client where no _reply_reader.so is built)."""
-    compiled = wire.reply_reader, wire.infos_reader
-    wire.reply_reader = None
+    """The client without the compiled reply reader: the reply's fields walked in Python
+    (reply_decoder), the metrics read by the compiled Infos reader or (``numpy_metrics``) by
+    numpy (the client where no _reply_reader.so is built)."""
+    compiled = compiled_reader.reply_reader, compiled_reader.infos_reader
+    compiled_reader.reply_reader = None
     if numpy_metrics:
-        wire.infos_reader = None
+        compiled_reader.infos_reader = None
     try:
         yield
     finally:
-        wire.reply_reader, wire.infos_reader = compiled
+        compiled_reader.reply_reader, compiled_reader.infos_reader = compiled
 
 
 def batched(address: str, client_rate: Path, counts: List[int], seconds: float,
@@ -259,10 +262,10 @@ def breakdown(address: str, copies: int, repeats: int) -> Dict[str, float]:
     def read_reply() -> Any:
         """What the client does with the frame: the compiled reader's one call, else the
         Python walk (the head read again: the call reads it too)."""
-        read = wire.read_reply(frame, shape, wire.RESPONSE_STEP)
+        read = compiled_reader.read_reply(frame, shape, reply_decoder.RESPONSE_STEP)
         if read is not None and read[1] is not None:
             return read
-        return wire.read_batch_payload(frame, offset, length, shape)
+        return reply_decoder.read_batch_payload(frame, offset, length, shape)
     for k in range(repeats):
         t0 = time.perf_counter()
         pending = handle.send_step(actions[k & 7])
@@ -293,7 +296,7 @@ def breakdown(address: str, copies: int, repeats: int) -> Dict[str, float]:
     envs.close()
     print(f"(b) one Python step of {copies} copies, µs (median): send {out['send']:.0f}, "
           f"wait for and receive the reply {out['wait_and_receive']:.0f}, read it "
-          f"(svc_client.wire) {out['read_wire']:.0f} (best {out['read_wire_best']:.0f}); "
+          f"(svc_client's readers) {out['read_wire']:.0f} (best {out['read_wire_best']:.0f}); "
           f"Gymnasium infos {out['gymnasium_infos']:.0f}; the same reply through protobuf: "
           f"parse {out['protobuf_parse']:.0f} + decode_batch {out['protobuf_decode_batch']:.0f}",
           flush=True)

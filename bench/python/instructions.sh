@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Instructions a batched step request of COPIES copies costs the Python client (SvcVectorEnv:
-# svc_client.wire's compiled reply reader; the reply walked in Python, its metrics read by the
-# compiled Infos reader or by numpy as where no _reply_reader.so is built; protobuf's parser as
-# before svc_client.wire), and the C++ client beside it, counted by callgrind (which the machine's load cannot change, unlike times). Each
+# svc_client.compiled_reader's reply reader; the reply walked in Python by reply_decoder, its
+# metrics read by the compiled Infos reader or by numpy as where no _reply_reader.so is built;
+# protobuf's parser as before svc_client read replies itself), and the C++ client beside it, counted by callgrind (which the machine's load cannot change, unlike times). Each
 # client runs STEPS and 6 x STEPS requests, differenced, so start-up, imports, make and reset
 # cancel out; the server (not counted) is the same build for all three.
 # A memcpy counts one instruction a byte (rep movsb): the C++ client's copy of 256 copies'
@@ -40,9 +40,9 @@ walk=$(count walk /usr/bin/python3 bench/python/step_loop.py --python-walk)
 np_metrics=$(count numpy /usr/bin/python3 bench/python/step_loop.py --numpy-metrics)
 pb=$(count protobuf /usr/bin/python3 bench/python/step_loop.py --protobuf)
 cpp=$(count cpp "$build/bench/wire/step_loop")
-echo "Python client, svc_client.wire: $py instructions a step request of $copies copies"
-echo "Python client, svc_client.wire walking the reply in Python: $walk instructions a step request of $copies copies"
-echo "Python client, svc_client.wire, numpy's metrics decode: $np_metrics instructions a step request of $copies copies"
+echo "Python client, compiled reply reader: $py instructions a step request of $copies copies"
+echo "Python client, reply_decoder walking the reply in Python: $walk instructions a step request of $copies copies"
+echo "Python client, reply_decoder, numpy's metrics decode: $np_metrics instructions a step request of $copies copies"
 echo "Python client, protobuf's parser: $pb instructions a step request of $copies copies"
 echo "C++ client (Client::step into a reused Batch): $cpp instructions a step request of $copies copies"
 echo "{\"copies\": $copies, \"python_wire\": $py, \"python_walk\": $walk, \"python_numpy_metrics\": $np_metrics, \"python_protobuf\": $pb, \"cpp\": $cpp}"

@@ -5,10 +5,11 @@ machine's load cannot change as it changes times; bench/wire/step_loop is the C+
 
     step_loop.py ENDPOINT COPIES STEPS [--python-walk | --numpy-metrics | --protobuf]
 
-The replies are read by svc_client.wire's compiled reply reader (one call a reply), or
-walked in Python with the metrics read by its compiled Infos reader (--python-walk) or by
-numpy (--numpy-metrics: the client where no _reply_reader.so is built), or by protobuf's
-parser and decode_batch (--protobuf: the path before svc_client.wire), to compare with.
+The replies are read by svc_client's compiled reply reader (compiled_reader, one call a
+reply), or walked in Python (reply_decoder) with the metrics read by the compiled Infos reader
+(--python-walk) or by numpy (--numpy-metrics: the client where no _reply_reader.so is built),
+or by protobuf's parser and decode_batch (--protobuf: the path before svc_client read replies
+itself), to compare with.
 """
 
 from __future__ import annotations
@@ -31,17 +32,17 @@ def main() -> int:
                          help="walk the reply in Python, the metrics decoded by numpy")
     variant.add_argument("--protobuf", action="store_true")
     args = parser.parse_args()
-    from svc_client import wire
+    from svc_client import compiled_reader, reply_decoder
 
     if args.python_walk or args.numpy_metrics or args.protobuf:
-        wire.reply_reader = None
+        compiled_reader.reply_reader = None
     if args.numpy_metrics:
-        wire.infos_reader = None
+        compiled_reader.infos_reader = None
     if args.protobuf:
 
         def refuse(*_: object) -> None:
-            raise wire.WireFormatError("protobuf's parser asked for")
-        wire.read_batch_payload = refuse
+            raise reply_decoder.WireFormatError("protobuf's parser asked for")
+        reply_decoder.read_batch_payload = refuse
     # Moves only and the world's default configuration, as bench/wire/step_loop.
     actions = moves(args.copies)
     with SvcVectorEnv(args.endpoint, args.copies, seed=100, collision="bump") as envs:

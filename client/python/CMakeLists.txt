@@ -32,9 +32,9 @@ install(DIRECTORY ${SVC_PYTHON_DIR}/svc_client ${SVC_PYTHON_DIR}/svc
   FILES_MATCHING PATTERN "*.py"
   PATTERN "__pycache__" EXCLUDE)
 
-# svc_client.wire's compiled reply reader (_reply_reader.c), loaded with ctypes: a plain
-# shared object beside the package, no Python headers. Without it the reader walks the reply
-# in Python and decodes the metrics with numpy.
+# The compiled reply reader (_reply_reader.c), loaded with ctypes by svc_client.compiled_reader:
+# a plain shared object beside the package, no Python headers. Without it
+# svc_client.reply_decoder walks the reply in Python and decodes the metrics with numpy.
 enable_language(C)
 add_library(svc_reply_reader MODULE svc_client/_reply_reader.c)
 target_link_libraries(svc_reply_reader PRIVATE svc_warnings)

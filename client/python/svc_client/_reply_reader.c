@@ -1,12 +1,12 @@
-/* A reset's or step's reply read in one call: svc_client.wire's compiled reader.
+/* A reset's or step's reply read in one call: the reader svc_client.compiled_reader binds.
  *
  * Why C: the reply is a Response holding a StepResponse (or ResetResponse) holding a Batch,
  * a dozen fields with 11 metrics inside, and walking that in Python costs more than the
  * client's whole system-call and ZeroMQ work for a step; numpy's cost is per call (thousands
  * of instructions), so its vectorised varint decode is a dozen calls and several passes over
  * the bytes. One pass here reads it all in a few instructions a byte. Loaded with ctypes (no
- * Python headers, nothing from PyPI); without it svc_client.wire walks the fields in Python
- * and decodes with numpy, same result.
+ * Python headers, nothing from PyPI); without it svc_client.reply_decoder walks the fields in
+ * Python and decodes with numpy, same result.
  *
  * Only what the server writes is read: packed fields, each at most once. Anything else makes
  * the reader decline and the caller's Python path decides (it refuses such bytes too, and
@@ -159,7 +159,7 @@ static void count_rows(const uint8_t* kinds, const uint8_t* rows, size_t kinds_s
   }
 }
 
-/* The Infos reader alone (svc_client.wire's Python walk over a reply uses it): ints and
+/* The Infos reader alone (svc_client.reply_decoder's walk over a reply uses it): ints and
  * doubles hold count entries a row, every one of them written. Returns 0 when read, 1
  * otherwise. */
 int svc_read_infos(const uint8_t* buf, size_t length, size_t count, const uint8_t* kinds,
@@ -169,7 +169,7 @@ int svc_read_infos(const uint8_t* buf, size_t length, size_t count, const uint8_
   return !read_infos(buf, length, count, kinds, rows, kinds_size, ints, n_ints, doubles, n_doubles);
 }
 
-/* The field numbers read, from svc_pb2's descriptors (svc_client.wire fills it once: its
+/* The field numbers read, from svc_pb2's descriptors (svc_client.compiled_reader fills it once: its
  * _ReplyFields is this struct's ctypes twin). */
 struct svc_reply_fields {
   uint32_t response_request_id;
@@ -182,7 +182,7 @@ struct svc_reply_fields {
   uint8_t metric_rows[SVC_MAX_FIELD];  /* Infos' field number -> its row of that kind */
 };
 
-/* What svc_read_reply reports, by index into its out array (svc_client.wire names them
+/* What svc_read_reply reports, by index into its out array (svc_client.compiled_reader names them
  * in the same order). Offsets into the frame or the block, in bytes. */
 enum {
   OUT_REQUEST_ID,
@@ -258,9 +258,9 @@ static size_t count_varints(struct segment s) {
  * copy), everything else decoded into block (capacity bytes, 8-byte aligned), laid out as
  * out's *_AT entries say. Returns one of REPLY_*.
  *
- * The sizes are ints, not size_t: svc_client.wire calls this without ctypes' argtypes, whose
- * conversions cost more than the rest of the call, and ctypes passes a Python int as a C int
- * (wire checks that each fits). */
+ * The sizes are ints, not size_t: svc_client.compiled_reader calls this without ctypes'
+ * argtypes, whose conversions cost more than the rest of the call, and ctypes passes a Python
+ * int as a C int (compiled_reader checks that each fits). */
 int svc_read_reply(const uint8_t* frame, int frame_size, int expected, int observation_bytes,
                    const struct svc_reply_fields* numbers, uint8_t* block, int block_size,
                    uint64_t* out) {
@@ -272,7 +272,8 @@ int svc_read_reply(const uint8_t* frame, int frame_size, int expected, int obser
   const uint8_t* end = frame + length;
   struct segment payload = {frame, 0};
   struct field f;
-  while (pos < end) { /* as wire.read_head: the last length-delimited field is the payload */
+  /* As reply_decoder.read_head: the last length-delimited field is the payload. */
+  while (pos < end) {
     if (!next_field(&pos, end, &f)) return REPLY_DECLINED;
     if (f.number == numbers->response_request_id && f.wire_type == 0) {
       out[OUT_REQUEST_ID] = f.value;

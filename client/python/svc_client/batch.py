@@ -1,8 +1,8 @@
 """Decoding a ``svc.v1.Batch`` (the result of a reset or step) into numpy arrays.
 
-The replies to resets and steps are read by ``svc_client.wire`` straight from the received
-bytes; ``decode_batch`` here reads a parsed protobuf ``Batch``, for the replies the fast
-reader leaves to protobuf (and for tests). Both give the same ``DecodedBatch``: writable
+The replies to resets and steps are read straight from the received bytes, by
+``svc_client.compiled_reader`` or ``svc_client.reply_decoder``; ``decode_batch`` here reads a
+parsed protobuf ``Batch``, for the replies the fast readers leave to protobuf (and for tests). Both give the same ``DecodedBatch``: writable
 arrays, one per field, the metrics by their names from svc.proto's descriptors
 (``vocabulary``; the proto's ``episode_return`` is the metric ``"return"``, docs/world.md,
 Infos and metrics).

@@ -15,8 +15,8 @@ import numpy as np
 from ._proto import pb
 from .batch import DecodedBatch
 from .errors import InvalidArgumentError, ProtocolError, SvcError, UnimplementedError
+from .step_encoder import StepEncoder
 from .transport import Connection, PendingCall
-from .wire import StepEncoder
 
 __all__ = ["RemoteHandle", "HandleOwner", "AUTORESET_MODES", "random_seed", "seed_or_random"]
 

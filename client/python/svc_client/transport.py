@@ -27,7 +27,7 @@ from typing import Any, NamedTuple, Optional, Sequence, Tuple
 
 import zmq
 
-from . import wire
+from . import compiled_reader, reply_decoder
 from ._proto import PROTOCOL_VERSION, pb
 from .batch import DecodedBatch, decode_batch
 from .curve import CurveKeys
@@ -184,7 +184,7 @@ class Connection:
         receive_batch() waits for the answer. One request is in flight at a time.
 
         ``request`` is a pb.Request without id, or a function of the request id returning
-        the serialized request (for the step, which svc_client.wire writes itself).
+        the serialized request (for the step, which svc_client.step_encoder writes itself).
         """
         if self._in_flight is not None:
             raise SvcError(f"{self._in_flight.expect} is still waiting for its reply: receive "
@@ -206,15 +206,17 @@ class Connection:
                       shape: Sequence[int]) -> Tuple[DecodedBatch, bool]:
         """The answer to a reset or step as arrays (observations of one copy's ``shape``,
         views of the received frame), and ResetResponse.seeds_applied."""
-        expected = wire.RESPONSE_STEP if pending.expect == "step" else wire.RESPONSE_RESET
+        expected = (reply_decoder.RESPONSE_STEP if pending.expect == "step"
+                    else reply_decoder.RESPONSE_RESET)
         frame, (_, which, offset, length), read = self._receive_frame(pending, shape, expected)
         if read is not None:  # the compiled reader read it all
             return read
         if which == expected:
             try:
-                fields, seeds_applied = wire.read_batch_payload(frame, offset, length, shape)
+                fields, seeds_applied = reply_decoder.read_batch_payload(frame, offset, length,
+                                                                         shape)
                 return DecodedBatch(**fields), seeds_applied
-            except wire.WireFormatError:
+            except reply_decoder.WireFormatError:
                 pass  # not the shape the server writes: protobuf reads it (slower, same data)
         answer = self._parse(frame, pending.expect)
         return (decode_batch(answer.batch, shape),
@@ -249,7 +251,7 @@ class Connection:
         return self._in_flight
 
     def _receive_frame(self, pending: "PendingCall", shape: Optional[Sequence[int]] = None,
-                       expected: int = 0) -> Tuple[Any, wire.Head,
+                       expected: int = 0) -> Tuple[Any, reply_decoder.Head,
                                                    Optional[Tuple[DecodedBatch, bool]]]:
         """The frame answering ``pending`` (stale answers to given-up requests dropped), its
         head and, for a batch reply (``shape``, ``expected`` given) the compiled reader
@@ -263,7 +265,7 @@ class Connection:
         while True:
             frame = self._recv(sock, pending)
             read = None
-            reader = wire.reply_reader
+            reader = compiled_reader.reply_reader
             if shape is not None and reader is not None:
                 read = reader(frame, shape, expected)  # head and batch in one call
             if read is not None:
@@ -271,12 +273,12 @@ class Connection:
             else:
                 batch = None
                 try:
-                    head = wire.read_head(frame.buffer)
-                except wire.WireFormatError:
+                    head = reply_decoder.read_head(frame.buffer)
+                except reply_decoder.WireFormatError:
                     head = self._head_by_protobuf(frame)
             request_id, which = head[0], head[1]
             if request_id != pending.request_id and not (
-                    request_id == 0 and which == wire.RESPONSE_ERROR):
+                    request_id == 0 and which == reply_decoder.RESPONSE_ERROR):
                 self.stale_replies += 1  # the late answer to a request we gave up on
                 continue
             return frame, head, batch

@@ -15,13 +15,13 @@ from typing import Any, Dict, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from .batch import DecodedBatch, INFO_KEYS
+from .compiled_reader import take
 from .config import make_config
 from .curve import CurveKeys
 from .errors import InvalidArgumentError, ResetNeeded
 from .handle import AUTORESET_MODES, HandleOwner, RemoteHandle
 from .spaces import HAVE_GYMNASIUM, make_box, make_discrete, make_multi_discrete
 from .transport import DEFAULT_ADDRESS, Connection
-from .wire import take
 
 if HAVE_GYMNASIUM:  # pragma: no cover - gymnasium is not in Debian 12
     import gymnasium.vector
@@ -47,7 +47,7 @@ def _mode_name(mode: Any) -> str:
 # Gymnasium's vector info layout, key by key: "cleaned", "_cleaned", "dirt_left", ...
 _INFO_AND_MASK_KEYS = tuple(k for key in INFO_KEYS for k in (key, "_" + key))
 _infos_in_order = take(INFO_KEYS)
-_mask_rows = take(range(len(INFO_KEYS)))  # by index, not by iterating: see wire.take
+_mask_rows = take(range(len(INFO_KEYS)))  # by index, not by iterating: see compiled_reader.take
 
 
 def _with_masks(arrays: Dict[str, np.ndarray], all_masks: np.ndarray) -> Dict[str, Any]:

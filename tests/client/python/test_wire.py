@@ -1,4 +1,6 @@
-"""svc_client.wire, the fast reader of reset and step replies, against protobuf's own parser.
+"""svc_client's fast readers of reset and step replies (reply_decoder, the walk in Python,
+and compiled_reader, _reply_reader.so's one call) and its step encoder (step_encoder),
+against protobuf's own parser and serializer.
 
 No server: replies are built with protobuf and serialized, then read both ways. The fast
 reader must give exactly what protobuf reads (decode_batch of the parsed message), for
@@ -19,10 +21,12 @@ import numpy as np
 from svc_client import INFO_KEYS, METRICS
 from svc_client._proto import pb
 from svc_client.batch import decode_batch
-from svc_client import wire
-from svc_client.wire import (RESPONSE_ERROR, RESPONSE_RESET, RESPONSE_STEP, StepEncoder,
-                             WireFormatError, decode_varints, encode_step, read_batch_payload,
-                             read_head, read_reply)
+from svc_client import compiled_reader
+from svc_client.compiled_reader import read_reply
+from svc_client.reply_decoder import (RESPONSE_ERROR, RESPONSE_RESET, RESPONSE_STEP,
+                                      WireFormatError, decode_varints, read_batch_payload,
+                                      read_head)
+from svc_client.step_encoder import StepEncoder, encode_step
 
 SHAPE = (2, 3, 3)
 RNG = np.random.default_rng(7)
@@ -200,7 +204,7 @@ class CompiledReplyReaderTest(FastReaderTest):
     whole reply in one call: what the client takes for every reply the server writes."""
 
     def setUp(self) -> None:
-        if wire.reply_reader is None:
+        if compiled_reader.reply_reader is None:
             self.skipTest("no compiled reader")
 
     def read_frame(self, data: bytearray) -> tuple:
@@ -297,11 +301,11 @@ class NumpyInfosReaderTest(FastReaderTest):
     reader (_reply_reader.so) is not built, and for what it declines."""
 
     def setUp(self) -> None:
-        self.compiled = wire.infos_reader
-        wire.infos_reader = None
+        self.compiled = compiled_reader.infos_reader
+        compiled_reader.infos_reader = None
 
     def tearDown(self) -> None:
-        wire.infos_reader = self.compiled
+        compiled_reader.infos_reader = self.compiled
 
 
 class CompiledInfosReaderTest(unittest.TestCase):
@@ -309,27 +313,27 @@ class CompiledInfosReaderTest(unittest.TestCase):
         # CMake builds it beside the package: the client must not quietly fall back to numpy.
         if not os.environ.get("SVC_PYTHON_DIR"):
             self.skipTest("not run from the CMake build (SVC_PYTHON_DIR unset)")
-        self.assertIsNotNone(wire.infos_reader, "svc_client/_reply_reader.so not loaded")
-        self.assertIsNotNone(wire.reply_reader, "svc_read_reply not loaded")
+        self.assertIsNotNone(compiled_reader.infos_reader, "svc_client/_reply_reader.so not loaded")
+        self.assertIsNotNone(compiled_reader.reply_reader, "svc_read_reply not loaded")
 
     def test_declines_what_the_server_does_not_write(self) -> None:
-        if wire.infos_reader is None:
+        if compiled_reader.infos_reader is None:
             self.skipTest("no compiled reader")
         data = np.frombuffer(bytearray(pb.Infos(cleaned=[1, 2]).SerializeToString() * 2),
                              dtype=np.uint8)  # the same metric twice
-        self.assertIsNone(wire.infos_reader(data, 0, data.size, 2))
+        self.assertIsNone(compiled_reader.infos_reader(data, 0, data.size, 2))
         cut = np.frombuffer(bytearray(pb.Infos(cleaned=[300]).SerializeToString()[:-1]),
                             dtype=np.uint8)  # ends inside the field
-        self.assertIsNone(wire.infos_reader(cut, 0, cut.size, 1))
+        self.assertIsNone(compiled_reader.infos_reader(cut, 0, cut.size, 1))
         odd = bytearray(pb.Infos(coverage=[0.5]).SerializeToString())
         odd[1] = 7  # a double metric of 7 bytes
         odd = np.frombuffer(odd[:-1], dtype=np.uint8)
-        self.assertIsNone(wire.infos_reader(odd, 0, odd.size, 1))
+        self.assertIsNone(compiled_reader.infos_reader(odd, 0, odd.size, 1))
         # What it reads matches protobuf (the other tests), and skips unknown fields.
         known = pb.Infos(cleaned=[5, 2**31], coverage=[0.25, 1.0]).SerializeToString()
         unknown = bytes([0xF8, 0x07, 0x05, 0xFA, 0x07, 0x02, 0x01, 0x02])  # fields 127
         data = np.frombuffer(bytearray(unknown + known), dtype=np.uint8)
-        got = wire.infos_reader(data, 0, data.size, 2)
+        got = compiled_reader.infos_reader(data, 0, data.size, 2)
         self.assertIsNotNone(got)
         np.testing.assert_array_equal(got["cleaned"], [5, 2**31])
         np.testing.assert_array_equal(got["coverage"], [0.25, 1.0])
