@@ -58,7 +58,8 @@ class SvcEnv(HandleOwner, _EnvBase):  # type: ignore[misc, valid-type]
         env_config = make_config(type(self).__name__, config)  # before any network traffic
         self.render_mode = render_mode
         spec = self._open_handle(address, timeout, curve, env_config, 1, seed,
-                                 pb.AUTORESET_MODE_DISABLED).spec
+                                 pb.AUTORESET_MODE_DISABLED,
+                                 map_file=config.get("map_file")).spec
         #: The server's EnvSpec (svc.v1.EnvSpec): shapes, bounds, the config in force.
         self.server_spec: Any = spec
         self.action_names: Tuple[str, ...] = tuple(spec.action_names)

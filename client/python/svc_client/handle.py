@@ -203,11 +203,20 @@ class HandleOwner:
     _handle: Optional[RemoteHandle]
 
     def _open_handle(self, address: str, timeout: float, curve: Any, config: Any,
-                     num_copies: int, seed: Optional[int], autoreset: int) -> RemoteHandle:
+                     num_copies: int, seed: Optional[int], autoreset: int,
+                     map_file: Any = None) -> RemoteHandle:
+        """``map_file``: the path ``config.map_data`` was read from, if it was, for errors."""
         self._connection = Connection(address, timeout, curve=curve)
         try:
             self._handle = RemoteHandle(self._connection, config, num_copies,
                                         seed_or_random(seed), autoreset)
+        except SvcError as exc:
+            self._connection.close()
+            if map_file is None or exc.field != "config.map_data":
+                raise
+            # The server saw only the bytes; the user named a file.
+            raise type(exc)(f"{exc.message} (the map read from map_file {str(map_file)!r})",
+                            code=exc.code, field=exc.field) from exc
         except BaseException:
             self._connection.close()
             raise

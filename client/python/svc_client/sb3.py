@@ -91,7 +91,8 @@ class SvcVecEnv(HandleOwner, VecEnv):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         env_config = make_config(type(self).__name__, config)
         spec = self._open_handle(address, timeout, curve, env_config, num_envs, seed,
-                                 pb.AUTORESET_MODE_SAME_STEP).spec
+                                 pb.AUTORESET_MODE_SAME_STEP,
+                                 map_file=config.get("map_file")).spec
         #: The server's EnvSpec (svc.v1.EnvSpec): shapes, bounds, the config in force.
         self.server_spec: Any = spec
         self.action_names = tuple(spec.action_names)

@@ -95,7 +95,8 @@ class SvcVectorEnv(HandleOwner, _VectorBase):  # type: ignore[misc, valid-type]
         self.render_mode = render_mode
         self.num_envs = num_envs
         spec = self._open_handle(address, timeout, curve, env_config, num_envs, seed,
-                                 AUTORESET_MODES[mode]).spec
+                                 AUTORESET_MODES[mode],
+                                 map_file=config.get("map_file")).spec
         shape = self._handle.observation_shape
         self.server_spec: Any = spec
         self.action_names: Tuple[str, ...] = tuple(spec.action_names)

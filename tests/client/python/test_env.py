@@ -12,7 +12,7 @@ import numpy as np
 import svc_client
 from svc_client._proto import pb
 from svc_client import (Connection, FailedPreconditionError, InvalidArgumentError,
-                        ProtocolVersionError, ResetNeeded, SvcEnv, SvcError)
+                        ProtocolVersionError, ResetNeeded, SvcEnv, SvcError, SvcVectorEnv)
 
 from svc_testing import SPEC_INFO_KEYS, ModuleServer
 
@@ -198,6 +198,22 @@ class ConfigTest(unittest.TestCase):
                 _, reward, _, _, info = env.step(0)  # into the top wall: a bump
                 self.assertAlmostEqual(reward, -1.0)
                 self.assertEqual((info["cleaned"], info["collisions"]), (2, 1))
+
+    def test_a_bad_map_file_is_named_in_the_servers_refusal(self) -> None:
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "ragged.txt")
+            with open(path, "w", encoding="ascii") as f:
+                f.write("##########\n#R.......#\n#....#\n##########\n")
+            for owner in (SvcEnv, lambda *a, **k: SvcVectorEnv(*a, num_envs=2, **k)):
+                with self.subTest(owner=owner):
+                    with self.assertRaises(InvalidArgumentError) as caught:
+                        owner(address(), timeout=5.0, map_file=path)
+                    self.assertEqual(caught.exception.field, "config.map_data")
+                    self.assertIn(f"map_file {path!r}", str(caught.exception))
+            # map_data given as bytes names no file.
+            with self.assertRaises(InvalidArgumentError) as caught:
+                SvcEnv(address(), timeout=5.0, map_data=b"#####\n#R#\n")
+            self.assertNotIn("map_file", str(caught.exception))
 
     def test_bad_values_are_invalid_argument_naming_the_field(self) -> None:
         for config, field in ((dict(height=3), "config.height"),
