@@ -92,8 +92,14 @@ Progress run_train(const RunOptions& options, std::ostream& out,
   Progress p;
   try {
     p = train(*agent, env, t, state);
+  } catch (const LearnerFailure& failure) {
+    if (!o.save.empty())
+      out << "[" << o.algo << "] " << failure.what() << ": not saved, its state may be half "
+          << "updated (" << o.save << " left as it was)\n";
+    throw;
   } catch (...) {
-    // Whatever went wrong, what was learned up to the last step is kept.
+    // Whatever else went wrong (the server, the network, a file), the agent is between two
+    // steps: what it learned up to the last one is kept.
     if (!o.save.empty() && learned()) {
       try {
         save(state);

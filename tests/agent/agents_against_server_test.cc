@@ -16,6 +16,8 @@
 
 #include "server_fixture.h"
 #include "summary.h"
+#include "svc/agent/random_agent.h"
+#include "svc/agent/trainer.h"
 #include "svc/nn/checkpoint.h"
 
 using namespace svc::agent;
@@ -394,6 +396,43 @@ TEST_CASE("a run stopped before its first step leaves the --save file as it was"
   std::ifstream in(ckpt, std::ios::binary);
   CHECK(std::string(std::istreambuf_iterator<char>(in), {}) == bytes);
   CHECK(fs::last_write_time(ckpt) == before);
+  fs::remove(ckpt);
+}
+
+TEST_CASE("a learner that fails in its update does not overwrite the --save file") {
+  // A learner whose fifth update throws halfway, as an allocation failing mid-backward would.
+  class FailsInLearn : public RandomAgent {
+   public:
+    using RandomAgent::RandomAgent;
+    bool learns() const override { return true; }
+    void learn() override {
+      if (++calls_ == 5) throw std::runtime_error("out of memory halfway through an update");
+    }
+
+   private:
+    int calls_ = 0;
+  };
+  struct Registered {
+    Registered() {
+      default_registry().add("test-fails-in-learn", "fails in its fifth learn()",
+                             [](AgentOptions& o) { return std::make_unique<FailsInLearn>(o); });
+    }
+    ~Registered() { default_registry().remove("test-fails-in-learn"); }
+  } registered;
+
+  test::LocalServer server;
+  const std::string ckpt = temp_path("good.ckpt");
+  { std::ofstream(ckpt, std::ios::binary) << "an earlier run's checkpoint"; }
+  RunOptions o = server.options("test-fails-in-learn");
+  o.envs = 2;
+  o.steps = 200;
+  o.save = ckpt;
+  std::ostringstream out;
+  REQUIRE_THROWS_AS(run_train(o, out), LearnerFailure);
+  CHECK_THAT(out.str(), Catch::Contains("the learner failed at step 8: out of memory"));
+  CHECK_THAT(out.str(), Catch::Contains(ckpt + " left as it was"));
+  std::ifstream in(ckpt, std::ios::binary);
+  CHECK(std::string(std::istreambuf_iterator<char>(in), {}) == "an earlier run's checkpoint");
   fs::remove(ckpt);
 }
 

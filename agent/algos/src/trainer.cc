@@ -1,6 +1,7 @@
 #include "svc/agent/trainer.h"
 
 #include <chrono>
+#include <exception>
 #include <vector>
 
 #include "svc/agent/continuation_seed.h"
@@ -33,6 +34,19 @@ void EpisodeWindow::fill(Progress& p) const {
   p.mean_dirt_cleaned = d / n;
   p.mean_efficiency = e / n;
 }
+
+namespace {
+
+template <class Call>
+void in_learner(std::uint64_t step, Call&& call) {
+  try {
+    call();
+  } catch (const std::exception& e) {
+    std::throw_with_nested(LearnerFailure(step, e.what()));
+  }
+}
+
+}  // namespace
 
 Progress train(Agent& agent, ResilientVectorEnv& env, const TrainOptions& options,
                RunState& state) {
@@ -72,18 +86,22 @@ Progress train(Agent& agent, ResilientVectorEnv& env, const TrainOptions& option
     const Observations obs{current, copies, size};
     // Every step, from the run's own count: a schedule (lr_decay) moves smoothly and a resumed
     // run goes on where it was, not from the last progress line's count.
-    agent.set_training_progress(static_cast<double>(state.steps) /
-                                static_cast<double>(options.steps));
-    agent.act(obs, actions);
+    in_learner(state.steps, [&] {
+      agent.set_training_progress(static_cast<double>(state.steps) /
+                                  static_cast<double>(options.steps));
+      agent.act(obs, actions);
+    });
     env.send_step(actions);
-    agent.learn();  // while the server steps
+    in_learner(state.steps, [&] { agent.learn(); });  // while the server steps
     const Batch& b = env.receive_step();
     where_actions_led(b, size, next);
     // The episodes a lost server took with it did not finish: they are counted apart.
     if (!env.dropped())
       for (const Info& ended : b.final_infos) state.window.add(ended);
-    agent.observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
-                             Observations{next, copies, size}});
+    in_learner(state.steps, [&] {
+      agent.observe(Transition{obs, actions, b.rewards, b.terminated, b.truncated,
+                               Observations{next, copies, size}});
+    });
     current = b.observations;
 
     const auto now = Clock::now();
@@ -105,8 +123,10 @@ Progress train(Agent& agent, ResilientVectorEnv& env, const TrainOptions& option
       last_save = Clock::now();
     }
   }
-  agent.learn();  // what the last step completed
-  agent.finish_learning();
+  in_learner(state.steps, [&] {
+    agent.learn();  // what the last step completed
+    agent.finish_learning();
+  });
   fill(Clock::now());
   // The final line, unless the last step's line was just printed.
   if (options.report && reported_at != state.steps) options.report(progress);

@@ -29,6 +29,7 @@ using AgentFactory = std::function<std::unique_ptr<Agent>(AgentOptions&)>;
 class Registry {
  public:
   void add(const std::string& name, const std::string& description, AgentFactory factory);
+  void remove(const std::string& name) { entries_.erase(name); }
   // Throws std::invalid_argument for an unknown name (listing the known ones) or a parameter
   // the agent does not take.
   std::unique_ptr<Agent> make(const std::string& name, AgentOptions& options) const;

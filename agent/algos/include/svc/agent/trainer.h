@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <stdexcept>
+#include <string>
 
 #include "svc/agent/agent.h"
 #include "svc/agent/resilient_vector_env.h"
@@ -60,11 +62,27 @@ struct TrainOptions {
   const std::atomic<bool>* interrupted = nullptr;  // checked between steps
 };
 
+// What train() throws when the agent itself failed (act, observe, learn: an allocation in the
+// middle of an update, say), with the agent's exception nested. Its state is then unknown -
+// some layers stepped, others not - so it must not be saved over a good checkpoint, where an
+// error of the environment's leaves the agent between two steps and savable.
+class LearnerFailure : public std::runtime_error {
+ public:
+  LearnerFailure(std::uint64_t step, const std::string& what)
+      : std::runtime_error("the learner failed at step " + std::to_string(step) + ": " + what),
+        step_(step) {}
+  std::uint64_t step() const { return step_; }
+
+ private:
+  std::uint64_t step_;
+};
+
 // Trains from `state` (a new run: all zero) until state.steps reaches options.steps and
 // returns the final progress. `state` is brought up to date after every step, so whatever
 // ends the run - an interruption, an exception - leaves in it the state of the last step the
-// agent observed. A resumed run (state.steps > 0) starts new episodes (continuation_seed.h).
-// Stops early, between two steps, when *interrupted is set.
+// agent observed. What the agent's own calls throw comes out as a LearnerFailure. A resumed run
+// (state.steps > 0) starts new episodes (continuation_seed.h). Stops early, between two steps, when
+// *interrupted is set.
 Progress train(Agent& agent, ResilientVectorEnv& env, const TrainOptions& options, RunState& state);
 
 }  // namespace svc::agent
