@@ -13,7 +13,7 @@ target_compile_definitions(svc_agent_test_support INTERFACE
 target_link_libraries(svc_agent_test_support INTERFACE svc_agent_cli svc_server_process
   Catch2::Catch2WithMain)
 
-add_executable(svc_agent_tests agents_against_server_test.cc parameters_test.cc
+add_executable(svc_agent_tests agents_against_server_test.cc algos/parameters_test.cc
   algos/returns_test.cc algos/reinforce_test.cc
   algos/on_policy_rollout_test.cc algos/bumper_input_test.cc
   algos/agent_state_test.cc algos/isolation_shaping_test.cc algos/ppo_ratio_test.cc

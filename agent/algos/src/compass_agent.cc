@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "spec_sizes.h"
+#include "learner_inputs.h"
 #include "svc/agent/observation_queries.h"
 
 namespace svc::agent {

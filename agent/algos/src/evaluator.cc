@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "spec_sizes.h"
+#include "learner_inputs.h"
 #include "svc/agent/features.h"
 #include "svc/agent/observation_queries.h"
 

@@ -6,7 +6,8 @@
 #include <string>
 
 #include "actor_critic_state.h"
-#include "spec_sizes.h"
+#include "learner_inputs.h"
+#include "learner_net.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/isolation_shaping.h"
 #include "svc/agent/observation_queries.h"

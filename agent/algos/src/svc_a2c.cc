@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "spec_sizes.h"
+#include "learner_inputs.h"
+#include "learner_net.h"
 #include "svc/agent/categorical.h"
 #include "svc/agent/features.h"
 #include "svc/agent/observation_queries.h"

@@ -1,7 +1,6 @@
 #include "svc/sim/map.h"
 
 #include <algorithm>
-#include <cmath>
 
 #include "svc/sim/error.h"
 
@@ -9,12 +8,6 @@ namespace svc::sim {
 
 int Map::count(Cell kind) const {
   return static_cast<int>(std::count(cells.begin(), cells.end(), kind));
-}
-
-std::uint32_t probability_threshold(double p) {
-  if (!(p > 0.0)) return 0;
-  if (p >= 1.0) return UINT32_MAX;
-  return static_cast<std::uint32_t>(std::floor(p * 4294967296.0));
 }
 
 Map generate_map(const Config& config, Random& rng) {

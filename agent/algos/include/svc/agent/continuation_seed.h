@@ -8,17 +8,14 @@
 
 #include <cstdint>
 
+#include "svc/nn/rng.h"
+
 namespace svc::agent {
 
 inline std::uint64_t continuation_seed(std::uint64_t seed, std::uint64_t steps) {
-  // SplitMix64's finaliser, twice: neighbouring (seed, steps) pairs land far apart.
-  auto mix = [](std::uint64_t z) {
-    z += 0x9E3779B97F4A7C15ULL;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  };
-  return mix(mix(seed) ^ steps);
+  // SplitMix64, twice: neighbouring (seed, steps) pairs land far apart.
+  std::uint64_t mixed = nn::splitmix64(seed) ^ steps;
+  return nn::splitmix64(mixed);
 }
 
 }  // namespace svc::agent

@@ -13,7 +13,7 @@
 // value loss - a wall or STOP that costs tens of reward units - does not shrink the policy's
 // step), mask_walls (1), compass_prior (0; > 0: the residual policy over the compass) and
 // compass_ties (0; action_shaping.h), isolation_shaping (0; > 0: the weight of the lone-dirt
-// potential, isolation_shaping.h), hidden1, hidden2, coarse_hidden (the networks, spec_sizes.h),
+// potential, isolation_shaping.h), hidden1, hidden2, coarse_hidden (the networks, learner_net.h),
 // with_stop, frames, bumper, onehot, dirt_presence (the inputs, features.h), update_lag (a2c only;
 // below).
 //

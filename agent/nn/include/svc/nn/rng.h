@@ -8,6 +8,15 @@
 
 namespace svc::nn {
 
+// SplitMix64 (Steele, Lea & Flood 2014): advances `state` and returns a well-mixed word;
+// what seeds Rng, and a mix for any seed derived from others.
+inline std::uint64_t splitmix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
 class Rng {
  public:
   explicit Rng(std::uint64_t seed = 0) { reseed(seed); }

@@ -34,7 +34,7 @@ struct Map {
 };
 
 // Draws a map with the configuration's generator. Deterministic in (config, rng state).
-// For Generator::kFile it returns the configured file's map (see load_map).
+// For Generator::kFile it returns the configured file's map (see load_configured_map).
 Map generate_map(const Config& config, Random& rng);
 
 // The generators, one per file of src/.

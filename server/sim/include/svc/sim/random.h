@@ -4,6 +4,7 @@
 // on every machine and build.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 namespace svc::sim {
@@ -60,6 +61,8 @@ class Random {
   double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
  private:
+  // The agents' network library has the same function (nn/rng.h); the simulator keeps its own
+  // so that it depends on nothing of theirs.
   static std::uint64_t splitmix64(std::uint64_t& x) {
     std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -72,6 +75,10 @@ class Random {
 };
 
 // A probability as a 32-bit threshold for Random::chance, clamped to [0, 1].
-std::uint32_t probability_threshold(double p);
+inline std::uint32_t probability_threshold(double p) {
+  if (!(p > 0.0)) return 0;
+  if (p >= 1.0) return UINT32_MAX;
+  return static_cast<std::uint32_t>(std::floor(p * 4294967296.0));
+}
 
 }  // namespace svc::sim

@@ -1,4 +1,5 @@
-// Sizes every learner takes from the environment's spec.
+// What every learner takes from the environment's spec: the size of an observation, the
+// actions it chooses among, and how its input is encoded.
 #pragma once
 
 #include <algorithm>
@@ -6,9 +7,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "memory_layout.h"
 #include "svc/agent/features.h"
 #include "svc/agent/parameters.h"
-#include "svc/nn/mlp.h"
 #include "svc/v1/svc.pb.h"
 #include "svc/v1/vocabulary.h"
 
@@ -52,8 +53,8 @@ inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int defa
     f.side = static_cast<int>(shape[2]);
     f.compass = spec.config().memory_compass() != 0;
     f.dirt_presence = p.integer("dirt_presence", 0) != 0;
-    // svc.proto's layout (svc/v1/vocabulary.h): a level's planes, the summaries, the compass.
-    constexpr int kLevelPlanes = SVC_V1_MEMORY_LEVEL_PLANES;
+    // svc.proto's layout: a level's planes, the summaries, the compass.
+    using memory_layout::kLevelPlanes;
     const int extra = SVC_V1_MEMORY_SUMMARY_PLANES + (f.compass ? SVC_V1_MEMORY_COMPASS_PLANES : 0);
     f.levels = (static_cast<int>(shape[0]) - extra) / kLevelPlanes;
     if (f.levels < 1 || static_cast<int>(shape[0]) != kLevelPlanes * f.levels + extra)
@@ -71,26 +72,6 @@ inline FeatureSpec feature_spec(const v1::EnvSpec& spec, Parameters& p, int defa
   if (f.bumper && f.frames < 2)
     throw std::invalid_argument("parameter bumper: needs observations of 2 frames or more");
   return f;
-}
-
-// A policy or value network of the policy-gradient learners: hidden1 and hidden2 ReLU units
-// (256, 64), or for the memory encoding a first layer split between the fine part (hidden1
-// units) and the coarse part (coarse_hidden, 64) - the coarse planes are dense, and a wide
-// layer over them would cost several times the rest of the network. With memory_levels 1
-// there is no coarse part, and the network is the plain one.
-// The widest layer a parameter may ask for: far above any that trains here, far below one
-// that would not fit in memory.
-constexpr int kMaxLayerWidth = 65536;
-
-inline nn::Sequential make_learner_net(const FeatureSpec& f, Parameters& p, nn::Rng& rng,
-                                       int outputs, double output_gain) {
-  const int h1 = p.integer_in("hidden1", 256, 1, kMaxLayerWidth);
-  const int h2 = p.integer_in("hidden2", 64, 1, kMaxLayerWidth);
-  if (f.encoding == Encoding::kMemory && f.split() < f.inputs())
-    return nn::make_split_mlp(f.inputs(), f.split(), h1,
-                              p.integer_in("coarse_hidden", 64, 1, kMaxLayerWidth), {h2}, outputs,
-                              rng, output_gain);
-  return nn::make_mlp(f.inputs(), {h1, h2}, outputs, rng, output_gain);
 }
 
 }  // namespace svc::agent
