@@ -1,5 +1,8 @@
 # svc-server: the simulator served over ZeroMQ with protocol v1. Everything but the socket
-# loop is the library svc_server_core, so tests and fuzzers drive it in-process.
+# loop is the library svc_server_core, so tests and fuzzers drive it in-process. The socket
+# loop's own headers (socket thread, workers, CURVE, metrics over HTTP) sit beside its sources
+# in src/, not in include/: no test, benchmark or fuzzer builds against them, and keeping them
+# out of the library's public include path keeps them from becoming its interface by accident.
 find_package(cppzmq REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)

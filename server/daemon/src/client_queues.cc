@@ -1,4 +1,4 @@
-#include "svc/daemon/client_queues.h"
+#include "client_queues.h"
 
 #include <utility>
 

@@ -1,4 +1,4 @@
-#include "svc/daemon/curve_auth.h"
+#include "curve_auth.h"
 
 #include <zmq.h>
 

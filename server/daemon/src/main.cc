@@ -16,12 +16,12 @@
 #include <thread>
 #include <zmq.hpp>
 
+#include "curve_auth.h"
+#include "metrics_server.h"
+#include "socket_loop.h"
 #include "svc/curve/keys.h"
-#include "svc/daemon/curve_auth.h"
 #include "svc/daemon/metrics_page.h"
-#include "svc/daemon/metrics_server.h"
 #include "svc/daemon/server_core.h"
-#include "svc/daemon/socket_loop.h"
 
 namespace {
 

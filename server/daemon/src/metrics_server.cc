@@ -1,4 +1,4 @@
-#include "svc/daemon/metrics_server.h"
+#include "metrics_server.h"
 
 #include <arpa/inet.h>
 #include <netdb.h>

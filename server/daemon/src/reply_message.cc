@@ -1,4 +1,4 @@
-#include "svc/daemon/reply_message.h"
+#include "reply_message.h"
 
 #include <cstdlib>
 #include <new>

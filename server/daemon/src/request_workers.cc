@@ -1,4 +1,4 @@
-#include "svc/daemon/request_workers.h"
+#include "request_workers.h"
 
 #include <malloc.h>
 #include <sys/eventfd.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <utility>
 
-#include "svc/daemon/reply_message.h"
+#include "reply_message.h"
 
 namespace svc::daemon {
 

@@ -1,11 +1,11 @@
-#include "svc/daemon/socket_loop.h"
+#include "socket_loop.h"
 
 #include <algorithm>
 #include <cerrno>
 #include <string>
 #include <utility>
 
-#include "svc/daemon/reply_message.h"
+#include "reply_message.h"
 #include "svc/daemon/request_cost.h"
 
 namespace svc::daemon {

@@ -11,9 +11,9 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "svc/daemon/client_queues.h"
-#include "svc/daemon/incoming.h"
-#include "svc/daemon/request_workers.h"
+#include "client_queues.h"
+#include "incoming.h"
+#include "request_workers.h"
 #include "svc/daemon/server_core.h"
 
 namespace svc::daemon {

@@ -14,7 +14,7 @@
 #include <vector>
 #include <zmq.hpp>
 
-#include "svc/daemon/incoming.h"
+#include "incoming.h"
 #include "svc/daemon/server_core.h"
 
 namespace svc::daemon {

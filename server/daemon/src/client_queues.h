@@ -10,7 +10,7 @@
 #include <string_view>
 #include <unordered_map>
 
-#include "svc/daemon/incoming.h"
+#include "incoming.h"
 
 namespace svc::daemon {
 
