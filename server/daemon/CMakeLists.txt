@@ -30,7 +30,7 @@ target_compile_definitions(svc_server_core PRIVATE SVC_VERSION="${PROJECT_VERSIO
 
 add_executable(svc-server src/main.cc src/curve_auth.cc src/socket_loop.cc src/client_queues.cc
                           src/request_workers.cc src/reply_message.cc
-                          src/metrics_server.cc)
+                          src/metrics_server.cc src/http_request.cc)
 target_link_libraries(svc-server PRIVATE svc_server_core svc_curve svc_process_id cppzmq CLI11::CLI11
                                          svc_warnings)
 install(TARGETS svc-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT server)

@@ -5,25 +5,18 @@
 // and is closed, and a connection that does not send a whole request in time is dropped.
 #pragma once
 
+#include <poll.h>
 #include <spdlog/logger.h>
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <thread>
+#include <vector>
 
 namespace svc::daemon {
-
-// What one request head (request line and headers) asks for.
-struct HttpAnswer {
-  int status = 200;
-  bool head_only = false;  // HEAD: the headers without the page
-  std::string reason;      // for a status other than 200: what went wrong, for a person
-};
-
-// Reads a complete request head (up to and including its blank line).
-HttpAnswer answer_http_request(std::string_view head);
 
 class MetricsServer {
  public:
@@ -39,7 +32,26 @@ class MetricsServer {
   const std::string& address() const { return address_; }
 
  private:
+  using Clock = std::chrono::steady_clock;
+  struct Connection;  // one scraper's, from accept to close
+
+  // The server thread: polls the listening socket and the connections until woken to stop.
   void run();
+  // Fills `fds` for poll(): the wake fd, the listening socket, then one per connection in
+  // order. Returns how long poll() may wait: until the nearest connection's deadline, in ms.
+  int prepare_poll(const std::vector<Connection>& connections, std::vector<pollfd>& fds) const;
+  // Acts on what poll() reported for `c`, then on its deadline; false once it is to be closed.
+  bool advance(Connection& c, short revents, Clock::time_point now);
+  // The steps of advance() for each state of a connection; each false once it is to be closed.
+  bool read_request(Connection& c);
+  static bool write_answer(Connection& c, Clock::time_point now);
+  static bool drain(Connection& c);
+  static bool pass_deadline(Connection& c);
+  // The answer to a whole request head: the page, or a 4xx or 5xx saying what went wrong.
+  std::string respond(std::string_view head);
+  // Takes every connection waiting on the listening socket; past kMaxConnections each new one
+  // gets a 503 and is closed.
+  void accept_connections(std::vector<Connection>& connections, Clock::time_point now);
 
   std::function<std::string()> page_;
   std::shared_ptr<spdlog::logger> log_;
