@@ -1,5 +1,6 @@
-// The limits a server enforces so that no client can take it down: all of them set on the
-// command line and announced in the hello.
+// The limits a server enforces so that no client can take it down. All but max_render_bytes
+// are set on the command line and announced in the hello (ServerLimits); max_render_bytes has
+// no flag and is not announced, so a client meets it only as a refused render.
 #pragma once
 
 #include <cstdint>
