@@ -9,6 +9,7 @@
 #include <limits>
 #include <new>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "svc/daemon/batch_encoder.h"
@@ -100,7 +101,9 @@ void check_totals(const Limits& limits, const Footprint& in_use, const Footprint
 }
 
 // ResetRequest.seeds: copies[k] (or copy k when `copies` is empty) re-seeded with seeds[k].
-// Everything is checked before any copy is reset, so a refused request changes nothing.
+// The simulator checks the copy indices and, on a wrong one, resets nothing; checked here is
+// what only the protocol knows: seed and seeds exclude each other, and a wrong count is told
+// in the request's own terms.
 void reset_with_seeds(sim::VectorEnv& env, const v1::ResetRequest& req,
                       const std::vector<int>& copies) {
   const std::size_t expected = copies.empty() ? std::size_t(env.size()) : copies.size();
@@ -114,20 +117,7 @@ void reset_with_seeds(sim::VectorEnv& env, const v1::ResetRequest& req,
                            (copies.empty() ? " copies: give one per copy of the handle"
                                            : " copies listed: give one per entry of copies"));
   }
-  for (std::size_t k = 0; k < copies.size(); ++k) {
-    if (copies[k] >= env.size()) {
-      throw RequestError(
-          v1::Error::NOT_FOUND, "copies[" + std::to_string(k) + "]",
-          "no copy " + std::to_string(copies[k]) + " in a handle of " + std::to_string(env.size()));
-    }
-  }
-  for (std::size_t k = 0; k < expected; ++k) {
-    const int copy = copies.empty() ? int(k) : copies[k];
-    // The simulator re-seeds copy i with seed + i: offset by i (mod 2^64) so that it gets
-    // seeds[k] itself.
-    const int one[] = {copy};
-    env.reset(req.seeds(int(k)) - std::uint64_t(copy), one);
-  }
+  env.reset(std::span<const std::uint64_t>(req.seeds().data(), req.seeds().size()), copies);
 }
 
 }  // namespace

@@ -49,25 +49,47 @@ VectorEnv::VectorEnv(const Config& config, int num_copies, std::uint64_t seed, A
   }
 }
 
-void VectorEnv::reset(std::optional<std::uint64_t> seed, std::span<const int> copies) {
+void VectorEnv::check_copies(std::span<const int> copies) const {
   for (std::size_t k = 0; k < copies.size(); ++k) {
     if (copies[k] < 0 || copies[k] >= size()) {
       throw Error(
           Error::Kind::kNotFound, "copies[" + std::to_string(k) + "]",
-          "no copy " + std::to_string(copies[k]) + " in a handle of " + std::to_string(size()));
+          "no copy " + std::to_string(copies[k]) + " in " + std::to_string(size()) + " copies");
     }
   }
-  auto reset_one = [&](int i) {
-    envs_[i]->reset(seed ? std::optional<std::uint64_t>(*seed + std::uint64_t(i)) : std::nullopt);
-    rewards_[i] = 0.0f;
-    terminated_[i] = truncated_[i] = 0;
-    pending_reset_[i] = has_final_[i] = 0;
-    infos_[i] = envs_[i]->stats();
+}
+
+void VectorEnv::restart(int copy, std::optional<std::uint64_t> seed) {
+  envs_[copy]->reset(seed);
+  rewards_[copy] = 0.0f;
+  terminated_[copy] = truncated_[copy] = 0;
+  pending_reset_[copy] = has_final_[copy] = 0;
+  infos_[copy] = envs_[copy]->stats();
+}
+
+void VectorEnv::reset(std::optional<std::uint64_t> seed, std::span<const int> copies) {
+  check_copies(copies);
+  const auto seed_of = [&](int i) {
+    return seed ? std::optional<std::uint64_t>(*seed + std::uint64_t(i)) : std::nullopt;
   };
   if (copies.empty()) {
-    for (int i = 0; i < size(); ++i) reset_one(i);
+    for (int i = 0; i < size(); ++i) restart(i, seed_of(i));
   } else {
-    for (int i : copies) reset_one(i);
+    for (int i : copies) restart(i, seed_of(i));
+  }
+}
+
+void VectorEnv::reset(std::span<const std::uint64_t> seeds, std::span<const int> copies) {
+  const std::size_t resets = copies.empty() ? envs_.size() : copies.size();
+  if (seeds.size() != resets) {
+    throw Error(Error::Kind::kInvalidArgument, "seeds",
+                (copies.empty() ? "expected one seed per copy ("
+                                : "expected one seed per entry of copies (") +
+                    std::to_string(resets) + "), got " + std::to_string(seeds.size()));
+  }
+  check_copies(copies);
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    restart(copies.empty() ? static_cast<int>(k) : copies[k], seeds[k]);
   }
 }
 

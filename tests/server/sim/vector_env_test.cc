@@ -1,9 +1,14 @@
-// Vector environments: copy i of seed s is the environment of seed s + i, the N observations
-// lie in one buffer, and the three autoreset modes behave as Gymnasium 1.x's.
+// Vector environments: copy i of seed s is the environment of seed s + i (or, reset with one
+// seed per copy, of that seed), the N observations lie in one buffer, and the three autoreset
+// modes behave as Gymnasium 1.x's.
 #include "svc/sim/vector_env.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstring>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "sim_test_util.h"
 #include "svc/sim/error.h"
@@ -161,4 +166,103 @@ TEST_CASE("reset with a seed re-seeds copy i with seed + i", "[vector]") {
   Env single(small_config(), 51);
   single.reset();
   CHECK(same_bytes(vec.observations().subspan(vec.observation_size()), single.observation()));
+}
+
+namespace {
+
+// Steps `vec` and a fresh Env seeded `seed` with the same actions, copy `copy` against it.
+void require_episode_of_seed(VectorEnv& vec, int copy, std::uint64_t seed) {
+  Env single(vec.config(), seed);
+  single.reset();
+  CAPTURE(copy, seed);
+  const auto observation = [&] {
+    return vec.observations().subspan(copy * vec.observation_size(), vec.observation_size());
+  };
+  REQUIRE(same_bytes(observation(), single.observation()));
+  REQUIRE(vec.infos()[copy] == single.stats());
+  Random policy(seed);
+  for (int t = 0; t < 25; ++t) {
+    std::vector<std::uint8_t> actions(vec.size(), kDown);
+    actions[copy] = static_cast<std::uint8_t>(policy.below(4));
+    vec.step(actions);
+    const StepOutcome out = single.step(actions[copy]);
+    REQUIRE(vec.rewards()[copy] == static_cast<float>(out.reward));
+    REQUIRE(same_bytes(observation(), single.observation()));
+    REQUIRE(vec.infos()[copy] == single.stats());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("reset with one seed per copy gives each the episode of an Env of that seed",
+          "[vector]") {
+  const Config config = small_config();
+  VectorEnv vec(config, 4, 100);
+  vec.reset();
+  step_all(vec, kDown);
+
+  const std::vector<std::uint64_t> seeds = {50, 7, 123456789, ~std::uint64_t{0}};
+  const int copies[] = {3, 0, 2, 1};
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    vec.reset(seeds, copies);
+    CHECK(vec.rewards()[copies[k]] == 0.0f);
+    require_episode_of_seed(vec, copies[k], seeds[k]);
+  }
+  // Without copies, copy k takes seeds[k].
+  for (int k = 0; k < 4; ++k) {
+    vec.reset(seeds, {});
+    require_episode_of_seed(vec, k, seeds[k]);
+  }
+  // The copies not listed go on where they were.
+  vec.reset(seeds, {});
+  step_all(vec, kDown);
+  const std::vector<std::uint8_t> before(vec.observations().begin(), vec.observations().end());
+  const auto steps_of_1 = vec.infos()[1].steps;
+  const std::uint64_t two[] = {9, 10};
+  const int some[] = {2, 0};
+  vec.reset(two, some);
+  CHECK(vec.infos()[1].steps == steps_of_1);
+  CHECK(same_bytes(vec.observations().subspan(vec.observation_size(), vec.observation_size()),
+                   std::span(before).subspan(vec.observation_size(), vec.observation_size())));
+  require_episode_of_seed(vec, 2, 9);
+}
+
+TEST_CASE("reset with per-copy seeds rejects a bad index or count and changes nothing",
+          "[vector]") {
+  VectorEnv vec(small_config(), 3, 1);
+  vec.reset();
+  step_all(vec, kDown);
+  step_all(vec, kDown);
+  const std::vector<std::uint8_t> before(vec.observations().begin(), vec.observations().end());
+  const std::vector<EpisodeStats> infos_before(vec.infos().begin(), vec.infos().end());
+  const auto unchanged = [&] {
+    CHECK(same_bytes(vec.observations(), before));
+    CHECK(std::equal(infos_before.begin(), infos_before.end(), vec.infos().begin()));
+  };
+  const auto require_error = [&](std::span<const std::uint64_t> seeds, std::span<const int> copies,
+                                 Error::Kind kind, const std::string& field,
+                                 const std::string& says) {
+    try {
+      vec.reset(seeds, copies);
+      FAIL("the reset was accepted");
+    } catch (const Error& e) {
+      CHECK(e.kind() == kind);
+      CHECK(e.field() == field);
+      CHECK_THAT(std::string(e.what()), Catch::Contains(says));
+    }
+    unchanged();
+  };
+
+  const std::uint64_t two[] = {5, 6}, three[] = {5, 6, 7}, four[] = {5, 6, 7, 8};
+  // A bad index after good ones: not even the good ones are reset.
+  const int good_then_bad[] = {0, 3}, negative[] = {-1, 1};
+  require_error(two, good_then_bad, Error::Kind::kNotFound, "copies[1]", "no copy 3 in 3 copies");
+  require_error(two, negative, Error::Kind::kNotFound, "copies[0]", "no copy -1 in 3 copies");
+  require_error(two, {}, Error::Kind::kInvalidArgument, "seeds",
+                "expected one seed per copy (3), got 2");
+  require_error(four, {}, Error::Kind::kInvalidArgument, "seeds",
+                "expected one seed per copy (3), got 4");
+  const int one[] = {1};
+  require_error(three, one, Error::Kind::kInvalidArgument, "seeds",
+                "expected one seed per entry of copies (1), got 3");
 }

@@ -28,6 +28,11 @@ class VectorEnv {
   // Resets the given copies (all when empty); with a seed, copy i restarts from seed + i.
   // Rewards and flags of the reset copies become 0. Throws Error(kNotFound) for a bad index.
   void reset(std::optional<std::uint64_t> seed = std::nullopt, std::span<const int> copies = {});
+  // The same with one seed per copy reset: copies[k] (copy k when `copies` is empty) restarts
+  // from seeds[k] itself, as an Env made with seeds[k] would. Everything is checked before any
+  // copy is reset, so a rejected call changes nothing: Error(kInvalidArgument) for a wrong
+  // number of seeds, Error(kNotFound) for a bad index.
+  void reset(std::span<const std::uint64_t> seeds, std::span<const int> copies);
 
   // Steps every copy with its action (one byte each). Everything is checked before any copy
   // moves, so a rejected call changes nothing: Error(kInvalidArgument) for a wrong count or
@@ -62,6 +67,9 @@ class VectorEnv {
   std::size_t heap_bytes() const;  // as World::heap_bytes(), the shared file map once
 
  private:
+  void check_copies(std::span<const int> copies) const;
+  void restart(int copy, std::optional<std::uint64_t> seed);
+
   std::uint64_t seed_;
   Autoreset autoreset_;
   std::size_t obs_size_;
