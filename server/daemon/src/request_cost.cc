@@ -4,6 +4,7 @@
 
 #include "svc/daemon/map_size_guard.h"
 #include "svc/sim/config.h"
+#include "svc/sim/render.h"
 
 namespace svc::daemon {
 namespace {
@@ -78,14 +79,12 @@ std::uint64_t request_cost_ns(const v1::Request& request, const Handle* handle) 
              resets_due(*handle->env) * cells_per_copy(*handle) * kCellNs;
     case v1::Request::kRender: {
       if (!handle) return 0;
-      // As sim::render_width and render_height, from the spec: before a reset there is no
-      // World to ask (the request is then refused, quickly, but the estimate need not know).
-      const sim::Config& config = handle->env->config();
-      const std::uint64_t px = std::max(1, config.cell_px);
-      const std::uint64_t h = handle->spec.config().height(), w = handle->spec.config().width();
-      const std::uint64_t panels_w =
-          w * (config.observation == sim::ObservationMode::kMemory ? 2 : 1);
-      return h * px * (panels_w + h) * px * kRenderNsPerPixel;
+      // The map's sides from the spec: before a reset there is no World to ask (the request
+      // is then refused, quickly, but the estimate need not know).
+      const sim::RenderSize size =
+          sim::render_size(handle->env->config(), static_cast<int>(handle->spec.config().height()),
+                           static_cast<int>(handle->spec.config().width()));
+      return std::uint64_t(size.height) * std::uint64_t(size.width) * kRenderNsPerPixel;
     }
     case v1::Request::kClose:
       return handle ? handle->footprint.cells * kCellNs : 0;

@@ -36,14 +36,18 @@ int world_width_px(const Config& config, const World& world) {
 
 }  // namespace
 
+RenderSize render_size(const Config& config, int height, int width) {
+  const int height_px = height * config.cell_px, map_width_px = width * config.cell_px;
+  const int memory_panel = config.observation == ObservationMode::kMemory ? map_width_px : 0;
+  return {height_px, map_width_px + height_px + memory_panel};
+}
+
 int render_height(const Config& config, const World& world) {
-  return world.height() * config.cell_px;
+  return render_size(config, world.height(), world.width()).height;
 }
 
 int render_width(const Config& config, const World& world) {
-  const int memory_panel =
-      config.observation == ObservationMode::kMemory ? world_width_px(config, world) : 0;
-  return world_width_px(config, world) + render_height(config, world) + memory_panel;
+  return render_size(config, world.height(), world.width()).width;
 }
 
 Image render(const Config& config, const World& world, const ExploredMap* explored) {
@@ -64,9 +68,10 @@ Image render(const Config& config, const World& world, const ExploredMap* explor
           world.cell(robot.row + y - config.view_radius, robot.col + x - config.view_radius));
   view.at(config.view_radius, config.view_radius) = cell_rgb(Cell::kRobot);
 
-  const int height = render_height(config, world);
+  const RenderSize size = render_size(config, world.height(), world.width());
+  const int height = size.height;
   const int world_width = world_width_px(config, world);
-  Image image{height, render_width(config, world), {}};
+  Image image{height, size.width, {}};
   image.rgb.resize(std::size_t(image.height) * image.width * 3);
   paste_scaled(cells, image, 0, world_width);
   paste_scaled(view, image, world_width, height);

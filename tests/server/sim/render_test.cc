@@ -88,3 +88,21 @@ TEST_CASE("in memory mode a third panel shows the explored map, unknown grey", "
   gray.reset();
   CHECK(render(gray.config(), gray.world()).width == 10 * 8 + 8 * 8);  // cell_px 8
 }
+
+TEST_CASE("the picture's size is known from the map's sides, before any World", "[render]") {
+  Config config = text_map_config(kMap);
+  config.cell_px = 4;
+  for (const ObservationMode mode : {ObservationMode::kGray, ObservationMode::kMemory}) {
+    config.observation = mode;
+    CAPTURE(to_string(mode));
+    const RenderSize size = render_size(config, 8, 10);
+    Env env(config);
+    env.reset();
+    const Image image = render(env.config(), env.world(), env.explored());
+    CHECK(size.height == image.height);
+    CHECK(size.width == image.width);
+    CHECK(render_height(config, env.world()) == image.height);
+    CHECK(render_width(config, env.world()) == image.width);
+  }
+  CHECK(render_size(config, 8, 10).width == 10 * 4 + 8 * 4 + 10 * 4);
+}

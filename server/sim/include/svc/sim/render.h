@@ -13,8 +13,13 @@
 
 namespace svc::sim {
 
-// Size of the picture: height * cell_px high; world width * cell_px plus a square sensor
-// view of the same height wide, plus world width * cell_px again in memory mode.
+// Size of the picture of a height x width map, in pixels: height * cell_px high; width *
+// cell_px plus a square sensor view of the same height wide, plus width * cell_px again in
+// memory mode. From the map's sides alone, so that it is known before there is a World.
+struct RenderSize {
+  int height, width;
+};
+RenderSize render_size(const Config& config, int height, int width);
 int render_height(const Config& config, const World& world);
 int render_width(const Config& config, const World& world);
 
