@@ -7,8 +7,8 @@ add_library(svc_client STATIC
   src/batch_decode.cc
   src/response_reader.cc
   src/config_field.cc
-  src/metrics.cc
-  src/vector_env.cc
+  src/info.cc
+  src/remote_vector_env.cc
 )
 add_library(svc::client ALIAS svc_client)
 target_include_directories(svc_client PUBLIC

@@ -8,7 +8,7 @@
 #include "run.h"
 #include "run_setup.h"
 #include "summary.h"
-#include "svc/client/vector_env.h"
+#include "svc/client/remote_vector_env.h"
 
 namespace svc::agent {
 namespace {

@@ -4,7 +4,7 @@
 #include <ostream>
 
 #include "run_setup.h"
-#include "svc/client/vector_env.h"
+#include "svc/client/remote_vector_env.h"
 #include "svc/record/episode_recorder.h"
 
 namespace svc::agent {

@@ -1,3 +1,5 @@
+#include "svc/client/config_field.h"
+
 #include <cctype>
 #include <charconv>
 #include <cstdlib>
@@ -8,8 +10,6 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
-
-#include "svc/client/client.h"
 
 namespace svc {
 namespace {

@@ -1,7 +1,7 @@
 # The C++ client against a real svc-server process on a free loopback port.
 find_package(cppzmq REQUIRED)
 if(TARGET svc-server)
-  add_executable(client_tests client_test.cc vector_env_test.cc config_field_test.cc
+  add_executable(client_tests client_test.cc remote_vector_env_test.cc config_field_test.cc
     memory_observation_test.cc response_reader_test.cc reset_seeds_test.cc
     batch_decode_test.cc)
   target_link_libraries(client_tests

@@ -8,7 +8,7 @@
 #include "bytes.h"
 #include "server_process.h"
 #include "svc/client/client.h"
-#include "svc/client/vector_env.h"
+#include "svc/client/remote_vector_env.h"
 
 namespace {
 

@@ -5,6 +5,9 @@
 // socket and opens a fresh one (the Lazy Pirate pattern) and says hello again on the next
 // call, so a restarted server is picked up; a handle the new server does not know is then a
 // ServerError with code NOT_FOUND.
+//
+// This header also brings in errors.h, info.h, batch.h and config_field.h, what a Client's
+// calls throw, return and take, so that one include is all a program of the library needs.
 #pragma once
 
 #include <chrono>
@@ -12,39 +15,15 @@
 #include <memory>
 #include <optional>
 #include <span>
-#include <stdexcept>
 #include <string>
-#include <string_view>
-#include <vector>
 
+#include "svc/client/batch.h"
+#include "svc/client/config_field.h"
+#include "svc/client/errors.h"
+#include "svc/client/info.h"
 #include "svc/v1/svc.pb.h"
-#include "svc/v1/vocabulary.h"
 
 namespace svc {
-
-// The server answered with an Error.
-class ServerError : public std::runtime_error {
- public:
-  ServerError(v1::Error::Code code, std::string field, const std::string& message);
-  v1::Error::Code code() const { return code_; }
-  const std::string& field() const { return field_; }
-
- private:
-  v1::Error::Code code_;
-  std::string field_;
-};
-
-// No answer within the deadline.
-class TimeoutError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// The server speaks another protocol version, or answered something that is not protocol v1.
-class ProtocolError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct ClientOptions {
   std::chrono::milliseconds deadline{10'000};
@@ -60,49 +39,6 @@ struct ClientOptions {
   // the process's malloc mmap and trim thresholds (mallopt) so freed memory is kept for
   // reuse. Set false if the program tunes malloc itself.
   bool tune_allocator = true;
-};
-
-// The metrics of one copy's episode so far (docs/world.md, Infos and metrics): a member per
-// field of svc.proto's Infos, of its type and name (`episode_return` is the metric "return").
-// metric_names() and metric() reach them by the metrics' names, for code that lists them all.
-struct Info {
-#define SVC_CLIENT_INFO_MEMBER(field, spec_name, type) type field = 0;
-  SVC_V1_METRICS(SVC_CLIENT_INFO_MEMBER)
-#undef SVC_CLIENT_INFO_MEMBER
-};
-
-// The metrics' names (docs/world.md, Infos and metrics), in svc.proto's order.
-const std::vector<std::string>& metric_names();
-// The metric named `name`; std::invalid_argument for an unknown one.
-double metric(const Info& info, std::string_view name);
-
-// One reset's or step's result for every copy of a handle.
-struct Batch {
-  int num_copies = 0;
-  std::size_t observation_size = 0;        // bytes of one copy's observation
-  std::vector<std::uint8_t> observations;  // num_copies * observation_size
-  std::vector<float> rewards;
-  std::vector<std::uint8_t> terminated, truncated;
-  std::vector<Info> infos;
-  // Same-step autoreset: the copies that ended, with their episode's last observation/info.
-  std::vector<int> final_copies;
-  std::vector<std::uint8_t> final_observations;  // final_copies.size() * observation_size
-  std::vector<Info> final_infos;
-
-  std::span<const std::uint8_t> observation(int copy) const {
-    return {observations.data() + copy * observation_size, observation_size};
-  }
-};
-
-struct Rendered {
-  int height = 0, width = 0, channels = 3;
-  v1::RenderFormat format = v1::RENDER_FORMAT_PNG;
-  std::string data;  // PNG bytes or raw RGB
-};
-
-struct Made {
-  std::uint64_t handle = 0;
-  v1::EnvSpec spec;
 };
 
 class Client {
@@ -150,16 +86,5 @@ class Client {
   ClientOptions options_;
   std::unique_ptr<Impl> impl_;
 };
-
-// Sets an EnvConfig field by its name in svc.proto ("height", "generator"), the value as
-// text ("12", "rooms", "bump", "0.5"). Throws std::invalid_argument naming the field.
-// Enum values may be given in full ("GENERATOR_ROOMS"), by their short name in any case
-// ("rooms", "Bump", "gray") or by number. The extra name "map_file" reads a map file on this
-// machine into map_data (the server never reads files).
-void set_config_field(v1::EnvConfig& config, const std::string& name, const std::string& value);
-
-// An autoreset mode by name as set_config_field takes enums: "next_step", "same_step",
-// "disabled" or the full AUTORESET_MODE_ names. Throws std::invalid_argument.
-v1::AutoresetMode parse_autoreset_mode(const std::string& value);
 
 }  // namespace svc

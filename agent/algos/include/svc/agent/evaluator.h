@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "svc/agent/agent.h"
-#include "svc/client/vector_env.h"
+#include "svc/client/remote_vector_env.h"
 
 namespace svc::agent {
 

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "svc/client/client.h"
-#include "svc/client/vector_env.h"
+#include "svc/client/remote_vector_env.h"
 
 namespace svc::agent {
 

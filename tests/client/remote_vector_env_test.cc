@@ -1,5 +1,5 @@
 // svc::RemoteVectorEnv: copies spread over several servers behave as one in-process VectorEnv.
-#include "svc/client/vector_env.h"
+#include "svc/client/remote_vector_env.h"
 
 #include <catch2/catch.hpp>
 #include <string>

@@ -1,4 +1,4 @@
-#include "svc/client/vector_env.h"
+#include "svc/client/remote_vector_env.h"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,9 +1,11 @@
 // The metrics by their names (docs/world.md, Infos and metrics), for code that lists them all
 // (eval's summary and CSV).
+#include "svc/client/info.h"
+
 #include <stdexcept>
 #include <string>
-
-#include "svc/client/client.h"
+#include <string_view>
+#include <vector>
 
 namespace svc {
 
