@@ -9,7 +9,9 @@
 #include "svc/sim/vector_env.h"
 
 #if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/allocator_interface.h>
+// libasan's own account (GCC ships no header for it; clang's sanitizer/allocator_interface.h
+// declares the same function).
+extern "C" std::size_t __sanitizer_get_current_allocated_bytes();
 #else
 #include <malloc.h>
 #endif
